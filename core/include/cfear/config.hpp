@@ -1,0 +1,111 @@
+#pragma once
+// One plain configuration struct for the whole estimator. Every buffer the estimator
+// uses is sized from `capacity` at construction; `process()` never allocates.
+//
+// Every field is also reachable by a dotted name ("filter.k", "registration.cost", …)
+// through parameters(): the daemon's TOML loader and `cfear … --set key=value` both use
+// that one table, so names, ranges and documentation cannot drift apart.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace cfear {
+
+enum class Cost : std::uint8_t { P2L, P2P, P2D };
+enum class Loss : std::uint8_t { None, Huber, Cauchy };
+enum class Weighting : std::uint8_t { Uniform, Similarity };
+enum class Solver : std::uint8_t { GaussNewton, LevenbergMarquardt };
+
+struct Capacity {
+  std::uint32_t max_azimuths = 400;
+  std::uint32_t max_bins = 4096;             // per azimuth
+  std::uint32_t max_points = 400 * 40;        // filtered points per scan
+  std::uint32_t max_surface_points = 8192;    // per scan (and per keyframe)
+};
+
+struct SensorParams {
+  bool clockwise = false;  // true: the sensor's angles increase clockwise (Oxford: mounted upside down)
+};
+
+struct FilterParams {
+  std::uint32_t k = 12;         // strongest returns kept per azimuth
+  double z_min = 60.0;          // minimum intensity, in the scan's bin units
+  double min_range_m = 2.5;     // gate applied before choosing the k strongest
+  double max_range_m = 250.0;
+};
+
+struct MotionParams {
+  bool compensate = true;       // de-skew points by their azimuth timestamps
+};
+
+struct SurfaceParams {
+  double resolution_m = 3.5;        // r: search radius; grid leaf is r / downsample_factor
+  double downsample_factor = 1.0;   // f
+  std::uint32_t min_points = 6;
+  bool intensity_weighting = false; // weight points by max(I - z_min, 0)
+  double max_condition = 1.0e4;     // lambda_max / lambda_min
+  double min_determinant = 1.0e-5;
+};
+
+struct RegistrationParams {
+  Cost cost = Cost::P2L;
+  Loss loss = Loss::Huber;
+  double loss_scale = 0.1;                 // Huber delta / Cauchy c
+  double association_radius_m = 2.0;       // doubled on the first outer pass
+  double normal_agreement_deg = 30.0;      // max angle between associated normals
+  Weighting weighting = Weighting::Similarity;
+  Solver solver = Solver::LevenbergMarquardt;
+  std::uint32_t inner_iterations = 20;
+  std::uint32_t min_outer_passes = 3;
+  std::uint32_t max_outer_passes = 8;
+  double min_relative_improvement = 1.0e-5;
+  double p2d_regularization = 0.1;         // P2D: target covariance (reg*I + R S R^T)
+  std::uint32_t min_correspondences = 10;  // fewer: registration failed, prediction only
+};
+
+struct KeyframeParams {
+  std::uint32_t window = 1;                // s: keyframes registered against jointly
+  double translation_m = 1.5;
+  double rotation_deg = 5.0;
+};
+
+struct Config {
+  Capacity capacity;
+  SensorParams sensor;
+  FilterParams filter;
+  MotionParams motion;
+  SurfaceParams surface;
+  RegistrationParams registration;
+  KeyframeParams keyframes;
+};
+
+// Published configurations. Names: "cfear-1", "cfear-2", "cfear-3"; sensors: "cts350x"
+// (Oxford, 0.0438 m, 3768 bins), "cir204" (MulRan/Boreas, z_min 70). nullopt for an unknown name.
+std::optional<Config> preset(std::string_view name, std::string_view sensor = "cts350x");
+std::span<const std::string_view> preset_names() noexcept;
+
+// nullopt when valid; otherwise a message naming the offending parameter by its dotted name.
+std::optional<std::string> validate(const Config& config);
+
+// The parameter table.
+enum class ParamType : std::uint8_t { Bool, UInt, Double, Enum };
+
+struct ParamInfo {
+  std::string_view name;     // dotted, e.g. "filter.z_min"
+  ParamType type;
+  std::string_view unit;     // "m", "deg", "" …
+  std::string_view doc;      // one line
+  std::span<const std::string_view> choices;  // for Enum
+};
+
+std::span<const ParamInfo> parameters() noexcept;
+
+// Sets one parameter from text ("12", "0.1", "true", "p2l"). On failure returns a message
+// naming the key and saying what was expected; range checks are left to validate().
+std::optional<std::string> set_parameter(Config& config, std::string_view name, std::string_view value);
+// The current value as text, in the same spelling set_parameter accepts.
+std::optional<std::string> get_parameter(const Config& config, std::string_view name);
+
+}  // namespace cfear

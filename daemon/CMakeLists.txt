@@ -1,0 +1,1 @@
+# daemon: targets are added here as the part is built (see README, Layout).

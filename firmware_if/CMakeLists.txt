@@ -1,0 +1,1 @@
+# firmware_if: targets are added here as the part is built (see README, Layout).
