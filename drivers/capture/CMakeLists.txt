@@ -1,0 +1,18 @@
+# cfear::capture — capture files: the native format `cfear record` writes, tcpdump pcap/pcapng
+# (TCP reassembly through libpcap), Navtech .colraw; and CaptureSource, a RadarSource over any
+# of them that decodes the Colossus stream with firmware_if.
+pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+
+add_library(cfear_capture
+  src/native_writer.cpp
+  src/native_reader.cpp
+  src/tcp_reassembler.cpp
+  src/pcap_reader.cpp
+  src/colraw_reader.cpp
+)
+add_library(cfear::capture ALIAS cfear_capture)
+target_include_directories(cfear_capture PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/drivers/datasets/include>)
+target_link_libraries(cfear_capture PUBLIC cfear::core PRIVATE PkgConfig::PCAP)
+cfear_warnings(cfear_capture)
