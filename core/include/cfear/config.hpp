@@ -63,6 +63,7 @@ struct RegistrationParams {
   double min_relative_improvement = 1.0e-5;
   double p2d_regularization = 0.1;         // P2D: target covariance (reg*I + R S R^T)
   std::uint32_t min_correspondences = 10;  // fewer: registration failed, prediction only
+  double degenerate_eigenvalue = 1.0;      // smaller min eigenvalue of J^T W J: Status::Degraded
 };
 
 struct KeyframeParams {

@@ -21,6 +21,7 @@ enum class InputError : std::uint8_t {
   BadResolution,         // range resolution not finite or <= 0, offset not finite
   NonMonotonicTime,      // azimuth timestamps go backwards, or scan older than the previous one
   BadAngle,              // an azimuth angle is not finite
+  BadStride,             // row_stride smaller than bin_count
 };
 
 const char* to_string(Status status) noexcept;

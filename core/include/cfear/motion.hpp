@@ -1,0 +1,27 @@
+#pragma once
+// Motion compensation (de-skew). A point measured at time t_i lies in the sensor frame of
+// t_i; under the constant body-frame velocity v the sensor moved by exp(v * (t_i - t_ref))
+// since the reference time, so its position in the reference frame is
+//   p_ref = exp(v * (t_i - t_ref)) * p_i.
+#include <cstdint>
+#include <span>
+
+#include "cfear/filter.hpp"
+#include "cfear/types.hpp"
+
+namespace cfear {
+
+struct Point2 {
+  double x = 0.0;
+  double y = 0.0;
+  float intensity = 0.0F;
+};
+
+// Converts polar points to Cartesian points in the sensor frame at `reference_ns`.
+// `clockwise` flips the angle sign (a sensor whose angles grow clockwise seen from above).
+// With `compensate` false the points are only converted. `out` must hold in.size() points.
+void compensate_motion(std::span<const PolarPoint> in, const Velocity2& velocity,
+                       std::int64_t reference_ns, bool clockwise, bool compensate,
+                       std::span<Point2> out) noexcept;
+
+}  // namespace cfear

@@ -1,0 +1,79 @@
+#pragma once
+// Registration of one scan's surface points against the keyframe window (jointly):
+// nearest-neighbour association per keyframe within a radius and with agreeing normals,
+// then Gauss-Newton / Levenberg-Marquardt on (x, y, yaw) with IRLS robust weights, inside an
+// outer re-association loop. All buffers are sized at construction.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cfear/config.hpp"
+#include "cfear/keyframes.hpp"
+#include "cfear/se2.hpp"
+#include "cfear/spatial_grid.hpp"
+#include "cfear/surface_points.hpp"
+
+namespace cfear {
+
+inline constexpr std::uint32_t kMaxKeyframeWindow = 64;
+
+struct Correspondence {
+  std::uint32_t source = 0;
+  std::uint32_t target = 0;  // index into KeyframeWindow::all_points()
+  double weight = 1.0;       // similarity weight (robust weights are applied on top)
+};
+
+struct RegistrationOutcome {
+  bool converged = false;        // false: too few correspondences, or a numerical failure
+  SE2 pose;                      // of the scan in the odometry frame
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  // J^T W J at the solution
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  double min_information_eigenvalue = 0.0;
+  double cost = 0.0;
+  std::uint32_t correspondences = 0;
+  std::uint32_t iterations = 0;
+  std::uint32_t outer_passes = 0;
+};
+
+class Registration {
+ public:
+  Registration(std::uint32_t max_source_points, std::uint32_t window, std::uint32_t max_surface_points);
+
+  // Rebuilds the neighbour grid when the keyframes changed (cheap no-op otherwise).
+  void set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept;
+
+  RegistrationOutcome align(std::span<const SurfacePoint> source, const SE2& guess,
+                            const RegistrationParams& params) noexcept;
+
+  // Association at `pose` with `radius`; exposed for tests. Returns the number found.
+  std::uint32_t associate(std::span<const SurfacePoint> source, const SE2& pose, double radius,
+                          const RegistrationParams& params) noexcept;
+  std::span<const Correspondence> correspondences() const noexcept {
+    return {correspondences_.data(), correspondence_count_};
+  }
+
+ private:
+  template <typename CostPolicy>
+  double evaluate(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
+                  Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  double evaluate_any(std::span<const SurfacePoint> source, const SE2& pose,
+                      const RegistrationParams& params, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  // One least-squares solve with fixed correspondences, from `pose`.
+  SE2 solve(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
+            std::uint32_t& iterations) const noexcept;
+
+  const KeyframeWindow* keyframes_ = nullptr;
+  std::uint64_t target_version_ = ~0ULL;
+  Cost target_cost_ = Cost::P2L;
+  double target_regularization_ = -1.0;
+  double grid_cell_ = 0.0;
+  SpatialGrid grid_;
+  std::vector<Eigen::Matrix2d> whitening_;  // per target point, P2D only
+  std::vector<Correspondence> correspondences_;
+  std::uint32_t correspondence_count_ = 0;
+  std::uint32_t slot_capacity_ = 0;
+};
+
+}  // namespace cfear
