@@ -45,9 +45,11 @@ class Consumer {
     std::uint64_t not_ours = 0;
     std::uint64_t sets_complete = 0;
     std::uint64_t sets_incomplete = 0;  // a new sequence started before the previous set completed
+    std::uint64_t sets_invalid = 0;     // all frames arrived, but some message was not Valid
   };
 
-  explicit Consumer(Config config = {}) noexcept : config_(config) {}
+  Consumer() noexcept : Consumer(Config{}) {}
+  explicit Consumer(Config config) noexcept : config_(config) {}
 
   Verdict on_frame(const Frame& frame, std::int64_t now_ns) noexcept;
   Health health(MessageId id, std::int64_t now_ns) const noexcept;
@@ -64,6 +66,9 @@ class Consumer {
     std::uint8_t errors = 0;
     std::int64_t last_ns = 0;
   };
+
+  void count_error(Track& track) noexcept;
+  void assemble(MessageId id, const Frame& frame, std::int64_t now_ns) noexcept;
 
   Config config_;
   std::array<Track, kMessageCount> tracks_{};

@@ -81,8 +81,11 @@ struct SignalSpec {
   double scale;
   double offset;
   const char* unit;
+  bool has_na;  // the "not available" raw exists (VAL_ "NotAvailable" in the DBC)
 };
 // Every signal of every message, E2E signals included (CRC, AliveCounter, Sequence per message).
 std::span<const SignalSpec> signal_specs() noexcept;
+// Raw value meaning "not available" for a signal with has_na.
+std::uint64_t not_available_raw(const SignalSpec& spec) noexcept;
 
 }  // namespace cfear::can
