@@ -2,6 +2,10 @@
 # (TCP reassembly through libpcap), Navtech .colraw; and CaptureSource, a RadarSource over any
 # of them that decodes the Colossus stream with firmware_if.
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+if(NOT TARGET cfear::firmware_if)
+  message(STATUS "cfear capture: cfear::firmware_if not defined yet, capture library skipped")
+  return()
+endif()
 
 add_library(cfear_capture
   src/native_writer.cpp
@@ -9,10 +13,12 @@ add_library(cfear_capture
   src/tcp_reassembler.cpp
   src/pcap_reader.cpp
   src/colraw_reader.cpp
+  src/rotation_assembler.cpp
+  src/capture_source.cpp
 )
 add_library(cfear::capture ALIAS cfear_capture)
 target_include_directories(cfear_capture PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/drivers/datasets/include>)
-target_link_libraries(cfear_capture PUBLIC cfear::core PRIVATE PkgConfig::PCAP)
+target_link_libraries(cfear_capture PUBLIC cfear::core cfear::firmware_if PRIVATE PkgConfig::PCAP)
 cfear_warnings(cfear_capture)

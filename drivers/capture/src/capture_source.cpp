@@ -1,0 +1,177 @@
+#include "cfear/capture/capture_source.hpp"
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+
+#include "cfear/capture/colraw_reader.hpp"
+#include "cfear/capture/native_reader.hpp"
+#include "cfear/capture/pcap_reader.hpp"
+#include "cfear/navtech/stream_decoder.hpp"
+
+namespace cfear::capture {
+
+using datasets::SourceError;
+namespace nt = cfear::navtech;
+
+const char* to_string(CaptureFormat format) noexcept {
+  switch (format) {
+    case CaptureFormat::Native: return "native capture";
+    case CaptureFormat::Pcap: return "pcap";
+    case CaptureFormat::Colraw: return "colraw";
+  }
+  return "unknown";
+}
+
+CaptureFormat detect_format(const std::filesystem::path& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw SourceError(path.string() + ": cannot open: " + std::strerror(errno));
+  std::array<std::uint8_t, 32> head{};
+  const std::size_t n = std::fread(head.data(), 1, head.size(), f);
+  std::fclose(f);
+  if (n == 0) throw SourceError(path.string() + ": empty file");
+  if (n >= 8 && std::memcmp(head.data(), "CFEARCAP", 8) == 0) return CaptureFormat::Native;
+  const std::uint32_t be = (std::uint32_t{head[0]} << 24) | (std::uint32_t{head[1]} << 16) |
+                           (std::uint32_t{head[2]} << 8) | head[3];
+  for (const std::uint32_t magic : {0xA1B2C3D4u, 0xD4C3B2A1u, 0xA1B23C4Du, 0x4D3CB2A1u, 0x0A0D0D0Au})
+    if (n >= 4 && be == magic) return CaptureFormat::Pcap;
+  if (looks_like_colraw(head.data(), n)) return CaptureFormat::Colraw;
+  char hex[3 * 8 + 1] = {};
+  for (std::size_t i = 0; i < std::min<std::size_t>(n, 8); ++i)
+    std::snprintf(hex + 3 * i, 4, "%02x ", head[i]);
+  throw SourceError(path.string() + ": not a capture this tool reads (native, pcap, pcapng, .colraw); first bytes " +
+                    hex);
+}
+
+std::unique_ptr<ByteStream> open_byte_stream(const std::filesystem::path& path, std::uint16_t radar_port) {
+  switch (detect_format(path)) {
+    case CaptureFormat::Native: return std::make_unique<NativeReader>(path);
+    case CaptureFormat::Pcap: return std::make_unique<PcapReader>(path, radar_port);
+    case CaptureFormat::Colraw: return std::make_unique<ColrawReader>(path);
+  }
+  throw SourceError(path.string() + ": unknown capture format");
+}
+
+CaptureSource::CaptureSource(const std::filesystem::path& path, CaptureOptions options)
+    : path_(path.string()),
+      options_(options),
+      format_(detect_format(path)),
+      stream_(open_byte_stream(path, options.radar_port)),
+      assembler_(options.min_fill),
+      sensor_(options.fallback_sensor) {
+  nt::StreamDecoder::Limits limits = nt::StreamDecoder::Limits::client();
+  limits.max_bins = options.max_bins;
+  limits.max_payload_bytes = std::max<std::size_t>(limits.max_payload_bytes, options.max_bins * 2 + 64);
+  decoder_ = std::make_unique<nt::StreamDecoder>(limits);
+  // Read ahead until the geometry is known, so sensor() is meaningful before next().
+  while (!configured_ && !ended_) pump();
+  if (!configured_)
+    throw SourceError(path_ + ": no radar data (" + std::string(stream_->format_name()) +
+                      " holds no configuration or FFT message)");
+}
+
+CaptureSource::~CaptureSource() = default;
+
+CaptureStats CaptureSource::stats() const {
+  CaptureStats s = stats_;
+  s.rejected = decoder_->stats().rejected;
+  s.bytes_skipped = decoder_->stats().bytes_skipped;
+  s.rotations = assembler_.stats();
+  return s;
+}
+
+void CaptureSource::apply_configuration(const datasets::SensorInfo& sensor) {
+  const bool changed = configured_ && (sensor.azimuths != sensor_.azimuths || sensor.bins != sensor_.bins ||
+                                       sensor.encoder_size != sensor_.encoder_size ||
+                                       sensor.range_resolution_m != sensor_.range_resolution_m);
+  if (changed)
+    notes_.push_back("radar configuration changed mid-capture (" + std::to_string(sensor.azimuths) +
+                     " azimuths, " + std::to_string(sensor.bins) + " bins); the rotation in progress was dropped");
+  if (!configured_ || changed) {
+    sensor_ = sensor;
+    assembler_.configure(sensor_);
+  }
+  configured_ = true;
+}
+
+CaptureSource::Event CaptureSource::pump() {
+  if (ended_) return Event::End;
+  const nt::StreamDecoder::Result r = decoder_->next();
+  if (r.status == nt::StreamDecoder::Status::NeedMore) {
+    if (!pending_.empty()) {
+      pending_ = decoder_->feed(pending_);
+      return Event::None;
+    }
+    Chunk chunk;
+    if (!stream_->next(chunk)) {
+      ended_ = true;
+      if (!stream_->truncation().empty()) notes_.push_back(stream_->truncation());
+      if (assembler_.finish()) scan_ready_ = true;
+      return scan_ready_ ? Event::ScanReady : Event::End;
+    }
+    ++stats_.chunks;
+    if (chunk.discontinuity) {  // bytes are missing: a half-decoded message must not continue
+      ++stats_.discontinuities;
+      decoder_->reset();
+    }
+    chunk_stamp_ns_ = chunk.receive_ns;
+    pending_ = decoder_->feed(chunk.bytes);
+    return Event::None;
+  }
+  if (r.status == nt::StreamDecoder::Status::Rejected) return Event::None;  // counted by the decoder
+  const nt::StreamDecoder::Message& m = r.message;
+  switch (m.header.message_type()) {
+    case nt::MessageType::Configuration: {
+      ++stats_.configurations;
+      const nt::Configuration& c = m.configuration;
+      datasets::SensorInfo s = options_.fallback_sensor;
+      s.azimuths = c.azimuth_samples;
+      s.bins = c.range_in_bins;
+      s.encoder_size = c.encoder_size;
+      s.range_resolution_m = c.range_resolution_m();
+      s.range_offset_m = static_cast<double>(c.range_offset);
+      s.rotation_hz = c.rotation_hz();
+      if (s.model.empty() || s.model == options_.fallback_sensor.model) s.model = "Navtech (from capture)";
+      apply_configuration(s);
+      return Event::Configured;
+    }
+    case nt::MessageType::FftData:
+    case nt::MessageType::HighPrecisionFftData: {
+      ++stats_.fft_packets;
+      const nt::FftData& f = m.fft;
+      if (!configured_) {
+        datasets::SensorInfo s = options_.fallback_sensor;
+        s.bins = static_cast<std::uint32_t>(f.bin_count());
+        notes_.push_back("capture has no configuration message before the first FFT packet; assumed " +
+                         std::to_string(s.azimuths) + " azimuths, encoder " + std::to_string(s.encoder_size) +
+                         " ticks, " + std::to_string(s.bins) + " bins");
+        apply_configuration(s);
+      }
+      std::span<const std::uint8_t> bins = f.bins;
+      if (f.depth == nt::BinDepth::Bits16) {  // keep the top 8 bits
+        row8_.resize(f.bin_count());
+        for (std::size_t i = 0; i < row8_.size(); ++i) row8_[i] = static_cast<std::uint8_t>(f.bin(i) >> 8);
+        bins = row8_;
+      }
+      const std::int64_t stamp = f.stamp_ns() != 0 ? f.stamp_ns() : chunk_stamp_ns_;
+      if (assembler_.add(f.azimuth, stamp, bins)) {
+        scan_ready_ = true;
+        return Event::ScanReady;
+      }
+      return Event::None;
+    }
+    default:
+      ++stats_.other_messages;
+      return Event::None;
+  }
+}
+
+bool CaptureSource::next(datasets::OwnedScan& out) {
+  while (!scan_ready_ && !ended_) pump();
+  if (!scan_ready_) return false;
+  assembler_.take(out);
+  scan_ready_ = false;
+  return true;
+}
+
+}  // namespace cfear::capture

@@ -1,0 +1,193 @@
+// CaptureSource: every capture format decodes to the same scans; resync after garbage and a
+// mid-stream start; reordered/duplicated packets; truncated files; clear errors.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cfear/capture/capture_source.hpp"
+#include "cfear/capture/native_writer.hpp"
+#include "colossus_stream.hpp"
+#include "pcap_builder.hpp"
+
+using namespace cfear::capture;
+using cfear::datasets::OwnedScan;
+using cfear::test::SynthRadar;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path temp_file(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("cfear-capsrc-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+void write_native(const fs::path& p, const std::vector<std::uint8_t>& bytes, std::size_t chunk) {
+  NativeWriter w(p, {});
+  for (std::size_t i = 0; i < bytes.size(); i += chunk)
+    w.append(static_cast<std::int64_t>(i), std::span(bytes).subspan(i, std::min(chunk, bytes.size() - i)));
+}
+void write_pcap(const fs::path& p, const std::vector<std::uint8_t>& bytes, std::size_t mss, bool syn = true) {
+  cfear::test::PcapBuilder b(p, DLT_EN10MB);
+  cfear::test::TcpFlow f;
+  if (syn) b.tcp(f, 99, cfear::test::kSyn | cfear::test::kAck, nullptr, 0, 1);
+  for (std::size_t i = 0; i < bytes.size(); i += mss)
+    b.tcp(f, 100 + static_cast<std::uint32_t>(i), cfear::test::kAck, bytes.data() + i,
+          std::min(mss, bytes.size() - i), static_cast<std::int64_t>(i) + 2);
+}
+void write_colraw(const fs::path& p, const std::vector<std::vector<std::uint8_t>>& msgs) {
+  std::ofstream f(p, std::ios::binary);
+  for (const auto& m : msgs) {
+    const auto n = static_cast<std::uint32_t>(m.size());
+    const char prefix[13] = {static_cast<char>(n), static_cast<char>(n >> 8), static_cast<char>(n >> 16),
+                             static_cast<char>(n >> 24), static_cast<char>(m[17]), 0, 0, 0, 0, 0, 0, 0, 0};
+    f.write(prefix, 13);
+    f.write(reinterpret_cast<const char*>(m.data()), static_cast<std::streamsize>(m.size()));
+  }
+}
+// Checks that `s` is rotation `rot` of the synthetic radar, every slot valid.
+void check_scan(const SynthRadar& radar, const OwnedScan& s, std::uint32_t rot) {
+  REQUIRE(s.azimuths == radar.azimuths);
+  REQUIRE(s.bins == radar.bins);
+  CHECK(s.range_resolution_m == Approx(0.0438));
+  std::size_t bad = 0;
+  for (std::uint32_t a = 0; a < radar.azimuths; ++a) {
+    if (!s.valid[a] || s.encoder_ticks[a] != radar.ticks(a) || s.stamp_ns[a] != radar.stamp(rot, a)) ++bad;
+    for (std::uint32_t b = 0; b < radar.bins; ++b)
+      if (s.bins8[a * radar.bins + b] != SynthRadar::bin_value(rot, a, b)) ++bad;
+  }
+  CHECK(bad == 0);
+}
+std::vector<OwnedScan> read_all(CaptureSource& src) {
+  std::vector<OwnedScan> out;
+  OwnedScan s;
+  while (src.next(s)) out.push_back(s);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("native, pcap and colraw captures of one stream give the same scans") {
+  const SynthRadar radar;
+  const auto msgs = radar.messages(3);
+  const auto bytes = SynthRadar::concat(msgs);
+  const auto native = temp_file("s.cfcap"), pcap = temp_file("s.pcap"), colraw = temp_file("s.colraw");
+  write_native(native, bytes, 777);  // records cut across message boundaries
+  write_pcap(pcap, bytes, 1448);
+  write_colraw(colraw, msgs);
+  for (const auto& [path, format] : {std::pair{native, CaptureFormat::Native}, std::pair{pcap, CaptureFormat::Pcap},
+                                     std::pair{colraw, CaptureFormat::Colraw}}) {
+    INFO(path);
+    CaptureSource src(path);
+    CHECK(src.format() == format);
+    CHECK(src.sensor().azimuths == 100);
+    CHECK(src.sensor().bins == 64);
+    CHECK(src.sensor().encoder_size == 5600);
+    CHECK(src.sensor().rotation_hz == Approx(4.0));
+    const auto scans = read_all(src);
+    REQUIRE(scans.size() == 3);
+    for (std::uint32_t r = 0; r < 3; ++r) check_scan(radar, scans[r], r);
+    CHECK(src.notes().empty());
+    const auto st = src.stats();
+    CHECK(st.fft_packets == 300);
+    CHECK(st.configurations == 1);
+    CHECK(st.other_messages == 3);
+    CHECK(st.rejected == 0);
+  }
+}
+
+TEST_CASE("garbage between messages is skipped and a mid-stream pcap resyncs") {
+  const SynthRadar radar;
+  auto msgs = radar.messages(3);
+  std::vector<std::uint8_t> bytes;
+  for (std::size_t i = 0; i < msgs.size(); ++i) {
+    bytes.insert(bytes.end(), msgs[i].begin(), msgs[i].end());
+    if (i % 50 == 7) bytes.insert(bytes.end(), {0x00, 0x01, 0x03, 0xAA, 0x55, 0x42});  // signature-like junk
+  }
+  const auto native = temp_file("garbage.cfcap");
+  write_native(native, bytes, 4096);
+  CaptureSource src(native);
+  const auto scans = read_all(src);
+  REQUIRE(scans.size() == 3);
+  for (std::uint32_t r = 0; r < 3; ++r) check_scan(radar, scans[r], r);
+  CHECK(src.stats().bytes_skipped > 0);
+
+  // The pcap starts in the middle of rotation 0, inside a message, with no configuration.
+  const auto clean = SynthRadar::concat(msgs);
+  const std::size_t start = msgs[0].size() + msgs[1].size() + 40 * msgs[2].size() + 100;
+  const auto pcap = temp_file("mid.pcap");
+  CaptureOptions options;
+  options.fallback_sensor.azimuths = radar.azimuths;  // what the user passes for a non-default radar
+  write_pcap(pcap, std::vector<std::uint8_t>(clean.begin() + static_cast<std::ptrdiff_t>(start), clean.end()),
+             1448, false);
+  CaptureSource mid(pcap, options);
+  CHECK(mid.sensor().bins == 64);  // from the first FFT packet
+  const auto mscans = read_all(mid);
+  REQUIRE(mscans.size() == 2);  // the partial first rotation is dropped
+  check_scan(radar, mscans[0], 1);
+  check_scan(radar, mscans[1], 2);
+  CHECK(mid.stats().rotations.dropped_incomplete == 1);
+  REQUIRE_FALSE(mid.notes().empty());
+  CHECK_THAT(mid.notes()[0], Catch::Contains("no configuration message"));
+}
+
+TEST_CASE("reordered and duplicated packets land in their slots, missing ones are invalid") {
+  const SynthRadar radar;
+  auto msgs = radar.messages(2);
+  // rotation 0 fft messages are msgs[2..101]: swap two, duplicate one, drop one
+  std::swap(msgs[10], msgs[11]);
+  msgs.insert(msgs.begin() + 20, msgs[20]);
+  msgs.erase(msgs.begin() + 50);  // azimuth 47 (after the insert) is lost
+  const auto native = temp_file("reorder.cfcap");
+  write_native(native, SynthRadar::concat(msgs), 10000);
+  CaptureSource src(native);
+  const auto scans = read_all(src);
+  REQUIRE(scans.size() == 2);
+  const OwnedScan& s = scans[0];
+  int invalid = 0;
+  for (std::uint32_t a = 0; a < radar.azimuths; ++a) {
+    if (!s.valid[a]) {
+      ++invalid;
+      CHECK(a == 47);
+      CHECK(s.encoder_ticks[a] == radar.ticks(a));
+      CHECK(s.stamp_ns[a] == radar.stamp(0, a));  // interpolated at the rotation rate
+      continue;
+    }
+    CHECK(s.stamp_ns[a] == radar.stamp(0, a));
+    CHECK(s.bins8[a * radar.bins + 3] == SynthRadar::bin_value(0, a, 3));
+  }
+  CHECK(invalid == 1);
+  check_scan(radar, scans[1], 1);
+  CHECK(src.stats().rotations.duplicates == 1);
+  CHECK(src.stats().rotations.missing_azimuths == 1);
+}
+
+TEST_CASE("a truncated capture replays the complete rotations and notes the cut") {
+  const SynthRadar radar;
+  const auto bytes = SynthRadar::concat(radar.messages(3));
+  const auto native = temp_file("trunc.cfcap");
+  write_native(native, bytes, 1000);
+  // Cut in the middle of rotation 2 (the partial last record is lost too): rotation 2 is
+  // incomplete and dropped, rotations 0 and 1 replay intact.
+  fs::resize_file(native, fs::file_size(native) - bytes.size() * 50 / 300);
+  CaptureSource src(native);
+  const auto scans = read_all(src);
+  REQUIRE(scans.size() == 2);
+  check_scan(radar, scans[1], 1);
+  REQUIRE(src.notes().size() == 1);
+  CHECK_THAT(src.notes()[0], Catch::Contains("cut off"));
+  CHECK(src.stats().rotations.dropped_incomplete == 1);
+}
+
+TEST_CASE("CaptureSource refuses files that are not radar captures") {
+  const auto empty = temp_file("empty.bin");
+  std::ofstream(empty).close();
+  CHECK_THROWS_WITH(CaptureSource(empty), Catch::Contains("empty file"));
+  const auto text = temp_file("text.bin");
+  std::ofstream(text) << "hello, this is not a capture at all";
+  CHECK_THROWS_WITH(CaptureSource(text), Catch::Contains("not a capture this tool reads"));
+  // A native capture of bytes that are not Colossus.
+  const auto noise = temp_file("noise.cfcap");
+  std::vector<std::uint8_t> junk(5000);
+  for (std::size_t i = 0; i < junk.size(); ++i) junk[i] = static_cast<std::uint8_t>(i * 7 + 3);
+  write_native(noise, junk, 1000);
+  CHECK_THROWS_WITH(CaptureSource(noise), Catch::Contains("no radar data"));
+}
