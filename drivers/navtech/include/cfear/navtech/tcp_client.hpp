@@ -1,0 +1,44 @@
+#pragma once
+// TCP transport to a Navtech radar: connect with a timeout (cancellable), TCP_NODELAY and
+// keep-alive, receive straight into the Colossus StreamDecoder's buffer, send whole messages.
+// No threads here; every call returns within its timeout.
+#include <atomic>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "cfear/navtech/stream_decoder.hpp"
+
+namespace cfear::navtech {
+
+class TcpClient {
+ public:
+  TcpClient() = default;
+  ~TcpClient();
+  TcpClient(const TcpClient&) = delete;
+  TcpClient& operator=(const TcpClient&) = delete;
+
+  // Connects to host:port within timeout_ms, checking `cancel` every 50 ms. Returns an empty
+  // string on success, else a message ("connect 127.0.0.1:6317: Connection refused").
+  std::string connect(const std::string& host, std::uint16_t port, std::uint32_t timeout_ms,
+                      const std::atomic<bool>* cancel = nullptr);
+  void close() noexcept;
+  bool is_open() const noexcept { return fd_ >= 0; }
+
+  enum class Io : std::uint8_t { Data, Timeout, Closed, Error };
+  // Waits up to timeout_ms for bytes and receives as many as fit into the decoder's write
+  // area. Closed: the peer closed the connection; Error: see error().
+  Io receive(StreamDecoder& decoder, int timeout_ms) noexcept;
+  // Sends all bytes (one message per call) within timeout_ms.
+  bool send_all(std::span<const std::uint8_t> bytes, int timeout_ms) noexcept;
+
+  const std::string& error() const noexcept { return error_; }
+  std::uint64_t bytes_received() const noexcept { return bytes_received_; }
+
+ private:
+  int fd_ = -1;
+  std::string error_;
+  std::uint64_t bytes_received_ = 0;
+};
+
+}  // namespace cfear::navtech

@@ -1,0 +1,5 @@
+# Daemon tests: ring, config, assembler, threads (label concurrency), end-to-end over loopback.
+find_package(Threads REQUIRED)
+cfear_add_test(daemon_spsc_ring_test SOURCES spsc_ring_test.cpp LIBS cfear_spsc_ring Threads::Threads
+               LABELS concurrency TIMEOUT 120)
+cfear_add_test(daemon_config_test SOURCES config_test.cpp LIBS cfear_daemon_config LABELS unit)
