@@ -1,0 +1,216 @@
+// Scan assembly: wrap, gaps, duplicates, out-of-order, late packets, sweep-counter resets.
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+#include "cfear/daemon/scan_assembler.hpp"
+
+using namespace cfear::daemon;
+
+namespace {
+constexpr std::uint32_t kAz = 400, kBins = 64, kEnc = 5600;
+
+struct Feeder {
+  ScanAssembler assembler{kAz, kBins, 0.05};
+  std::vector<std::uint8_t> bins = std::vector<std::uint8_t>(kBins);
+  std::uint16_t sweep = 1000;
+  std::vector<AssembledScan> out;
+
+  Feeder() {
+    AzimuthSlot g;
+    g.kind = AzimuthSlot::Kind::Geometry;
+    g.geometry = {kAz, kBins, kEnc, 0.0438, 0.0, 4.0};
+    collect(assembler.add(g));
+  }
+  void collect(std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) out.push_back(assembler.finished(i));
+  }
+  // Azimuth `index` of rotation `rot`; bins carry (index, rotation) so rows can be checked.
+  void azimuth(std::uint32_t index, std::uint32_t rot = 0, std::uint32_t dropped_before = 0) {
+    AzimuthSlot s;
+    s.sweep_counter = sweep++;
+    s.encoder_ticks = static_cast<std::uint16_t>(index * (kEnc / kAz));
+    s.bin_count = kBins;
+    s.dropped_before = dropped_before;
+    s.stamp_ns = 1'000'000'000LL * (rot + 1) + index * 625'000LL;
+    s.recv_ns = s.stamp_ns;
+    bins[0] = static_cast<std::uint8_t>(index % 256);
+    bins[1] = static_cast<std::uint8_t>(rot);
+    s.bins = bins.data();
+    collect(assembler.add(s));
+  }
+  void rotation(std::uint32_t rot, std::uint32_t from = 0, std::uint32_t to = kAz) {
+    for (std::uint32_t i = from; i < to; ++i) azimuth(i, rot);
+  }
+};
+
+std::uint8_t row_tag(const cfear::PolarScanView& v, std::uint32_t row) {
+  return v.bins8[row * v.row_stride];
+}
+}  // namespace
+
+TEST_CASE("a full rotation is finished on its last azimuth, in angle order") {
+  Feeder f;
+  f.rotation(0);
+  REQUIRE(f.out.size() == 1);
+  const auto& s = f.out[0];
+  CHECK(s.fate == ScanFate::Ready);
+  CHECK(s.view.azimuth_count == kAz);
+  CHECK(s.view.bin_count == kBins);
+  for (std::uint32_t r = 0; r < kAz; ++r) CHECK(row_tag(s.view, r) == r % 256);
+  for (std::uint32_t r = 1; r < kAz; ++r) CHECK(s.view.azimuth_rad[r] > s.view.azimuth_rad[r - 1]);
+  CHECK(s.view.range_resolution_m == 0.0438);
+  CHECK_FALSE(s.reset);
+}
+
+TEST_CASE("a rotation without its last azimuth ends at the 0/360 wrap") {
+  Feeder f;
+  f.rotation(0, 0, kAz - 1);
+  CHECK(f.out.empty());
+  f.azimuth(0, 1);
+  REQUIRE(f.out.size() == 1);
+  CHECK(f.out[0].fate == ScanFate::Ready);
+  CHECK(f.out[0].received == kAz - 1);
+}
+
+TEST_CASE("missing azimuths: within the share kept and compacted, beyond it dropped") {
+  Feeder f;
+  for (std::uint32_t i = 0; i < kAz; ++i)
+    if (i != 10 && i != 20) f.azimuth(i);
+  REQUIRE(f.out.size() == 1);
+  const auto& s = f.out[0];
+  CHECK(s.fate == ScanFate::Ready);
+  REQUIRE(s.view.azimuth_count == kAz - 2);
+  CHECK(row_tag(s.view, 9) == 9);
+  CHECK(row_tag(s.view, 10) == 11);  // row 10 was missing: rows moved down
+  CHECK(row_tag(s.view, 19) == 21);
+  for (std::uint32_t i = 0; i < kAz; ++i)
+    if (i % 10 != 0) f.azimuth(i, 1);  // 10 % missing > 5 %
+  REQUIRE(f.out.size() == 2);
+  CHECK(f.out[1].fate == ScanFate::Incomplete);
+  CHECK(f.out[1].received == kAz - kAz / 10);
+}
+
+TEST_CASE("duplicates are discarded and counted") {
+  Feeder f;
+  for (std::uint32_t i = 0; i < kAz; ++i) {
+    f.azimuth(i);
+    if (i == 5) {
+      f.sweep--;  // the same packet again
+      f.azimuth(i);
+    }
+    if (i == 7) f.azimuth(6);  // index 6 again with a new sweep counter
+  }
+  REQUIRE(f.out.size() == 1);
+  CHECK(f.out[0].fate == ScanFate::Ready);
+  CHECK(f.out[0].view.azimuth_count == kAz);
+  CHECK(f.assembler.stats().duplicates == 2);
+}
+
+TEST_CASE("out-of-order azimuths land at their angle") {
+  Feeder f;
+  for (std::uint32_t i = 0; i < kAz; i += 2) {  // pairs swapped in transit
+    f.sweep = static_cast<std::uint16_t>(1000 + i + 1);
+    f.azimuth(i + 1);
+    f.sweep = static_cast<std::uint16_t>(1000 + i);
+    f.azimuth(i);
+  }
+  // The last index came before its neighbour: the scan ends on 399 with 398 still missing,
+  // which then arrives late.
+  REQUIRE(f.out.size() == 1);
+  CHECK(f.out[0].fate == ScanFate::Ready);
+  CHECK(f.out[0].received == kAz - 1);
+  CHECK(f.assembler.stats().out_of_order > 100);
+  CHECK(f.assembler.stats().late == 1);
+  for (std::uint32_t r = 1; r < f.out[0].view.azimuth_count; ++r)
+    CHECK(f.out[0].view.azimuth_rad[r] > f.out[0].view.azimuth_rad[r - 1]);
+}
+
+TEST_CASE("a packet of a finished rotation arriving late is discarded") {
+  Feeder f;
+  f.rotation(0);
+  const std::uint16_t next = f.sweep;
+  f.sweep = static_cast<std::uint16_t>(next - 3);  // an older packet (sent before the last one)
+  f.azimuth(kAz - 3, 0);  // late, after the rotation ended
+  f.sweep = next;
+  f.rotation(1);
+  REQUIRE(f.out.size() == 2);
+  CHECK(f.assembler.stats().late == 1);
+  CHECK(f.out[1].view.azimuth_count == kAz);
+  CHECK(row_tag(f.out[1].view, 0) == 0);
+}
+
+TEST_CASE("a sweep-counter reset drops the partial scan and flags the next one") {
+  Feeder f;
+  f.rotation(0, 0, 200);
+  f.sweep = 0;  // radar restarted
+  f.rotation(1, 200);
+  f.rotation(2);
+  REQUIRE(f.out.size() == 3);
+  CHECK(f.out[0].fate == ScanFate::Incomplete);  // the partial one before the restart
+  CHECK(f.out[1].fate == ScanFate::Incomplete);  // 200..399 only
+  CHECK(f.out[2].fate == ScanFate::Ready);
+  CHECK(f.out[2].reset);  // the first complete scan after the restart resets the estimator
+  CHECK(f.assembler.stats().sweep_resets == 1);
+}
+
+TEST_CASE("a sweep counter wrapping at 65536 is not a reset") {
+  Feeder f;
+  f.sweep = 65500;
+  f.rotation(0);
+  f.rotation(1);
+  CHECK(f.assembler.stats().sweep_resets == 0);
+  REQUIRE(f.out.size() == 2);
+  CHECK(f.out[1].fate == ScanFate::Ready);
+  CHECK_FALSE(f.out[1].reset);
+}
+
+TEST_CASE("azimuths the rx thread lost to a full ring make the scan an overflow drop") {
+  Feeder f;
+  f.rotation(0, 0, 100);
+  f.azimuth(300, 0, 200);  // 200 azimuths were dropped before this one
+  f.rotation(0, 301);
+  REQUIRE(f.out.size() == 1);
+  CHECK(f.out[0].fate == ScanFate::Overflow);
+}
+
+TEST_CASE("disconnect and new geometry end the partial scan; data before geometry is discarded") {
+  ScanAssembler a(kAz, kBins, 0.05);
+  std::vector<std::uint8_t> bins(kBins, 1);
+  AzimuthSlot s;
+  s.bins = bins.data();
+  s.bin_count = kBins;
+  CHECK(a.add(s) == 0);
+  CHECK(a.stats().before_geometry == 1);
+  AzimuthSlot g;
+  g.kind = AzimuthSlot::Kind::Geometry;
+  g.geometry = {kAz, kBins, kEnc, 0.05, 0.0, 4.0};
+  a.add(g);
+  for (std::uint16_t i = 0; i < 50; ++i) {
+    s.sweep_counter = i;
+    s.encoder_ticks = static_cast<std::uint16_t>(i * 14);
+    a.add(s);
+  }
+  AzimuthSlot d;
+  d.kind = AzimuthSlot::Kind::Disconnected;
+  REQUIRE(a.add(d) == 1);
+  CHECK(a.finished(0).fate == ScanFate::Incomplete);
+  CHECK(a.finished(0).received == 50);
+  // A geometry beyond capacity is refused: azimuths are then discarded.
+  g.geometry.bins = kBins + 1;
+  a.add(g);
+  s.sweep_counter = 51;
+  a.add(s);
+  CHECK(a.stats().before_geometry == 2);
+}
+
+TEST_CASE("double buffer: a finished scan stays intact while the next rotation fills") {
+  Feeder f;
+  f.rotation(0);
+  REQUIRE(f.out.size() == 1);
+  const cfear::PolarScanView first = f.out[0].view;
+  f.rotation(1, 0, 300);
+  CHECK(row_tag(first, 0) == 0);
+  CHECK(first.bins8[1] == 0);  // rotation tag of scan 0, untouched by rotation 1
+  CHECK(first.bins8[first.row_stride * 299 + 1] == 0);
+}
