@@ -16,6 +16,8 @@ using M = MessageId;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr std::int64_t kNsPerStampUnit = 100'000;  // Stamp resolution 0.1 ms
+// Contract range of Stamp: 0 .. 9e9 s (year 2255), so that nanoseconds fit an int64.
+constexpr std::int64_t kMaxStampRaw = 90'000'000'000'000;
 
 double wrap_deg(double deg) noexcept {
   const double w = std::remainder(deg, 360.0);  // [-180, 180]
@@ -85,9 +87,9 @@ constexpr const SignalSpec& kStampSpec = kSignals[kStamp];
 std::uint64_t stamp_raw(const std::optional<std::int64_t>& stamp_ns) noexcept {
   if (!stamp_ns) return not_available_raw(kStampSpec);
   if (*stamp_ns <= 0) return 0;
-  const std::int64_t units = (*stamp_ns + kNsPerStampUnit / 2) / kNsPerStampUnit;
-  const auto max_raw = static_cast<std::int64_t>(not_available_raw(kStampSpec) - 1);
-  return static_cast<std::uint64_t>(units < max_raw ? units : max_raw);
+  const std::int64_t units = *stamp_ns / kNsPerStampUnit +
+                             (*stamp_ns % kNsPerStampUnit >= kNsPerStampUnit / 2 ? 1 : 0);
+  return static_cast<std::uint64_t>(units < kMaxStampRaw ? units : kMaxStampRaw);
 }
 }  // namespace
 
@@ -128,7 +130,8 @@ void unpack_message(MessageId id, const std::array<std::uint8_t, 8>& data,
   }
   if (id == MessageId::Time) {
     const std::uint64_t raw = detail::get_raw(word, kStampSpec);
-    into.stamp_ns = raw == not_available_raw(kStampSpec)
+    // "Not available", and raws beyond the contract range, decode as no stamp.
+    into.stamp_ns = raw > static_cast<std::uint64_t>(kMaxStampRaw)
                         ? std::nullopt
                         : std::optional<std::int64_t>(static_cast<std::int64_t>(raw) * kNsPerStampUnit);
   }

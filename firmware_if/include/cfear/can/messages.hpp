@@ -52,7 +52,7 @@ struct OdometrySet {
   static constexpr double kNa = std::numeric_limits<double>::quiet_NaN();
 
   std::uint32_t sequence = 0;            // scan sequence number (wire keeps the low 4 bits)
-  std::optional<std::int64_t> stamp_ns;  // UNIX time the pose is valid at (wire: 0.1 ms)
+  std::optional<std::int64_t> stamp_ns;  // UNIX time the pose is valid at (wire: 0.1 ms, 0 .. 9e9 s)
   double x_m = kNa;                      // pose in the odometry frame (wire: 1 mm)
   double y_m = kNa;
   double yaw_rad = kNa;                  // wrapped to (-pi, pi] (wire: 0.01 deg)
@@ -68,7 +68,7 @@ struct OdometrySet {
   std::uint16_t dropped_scans = 0;       // running counters, wrap at 65536
   std::uint16_t over_budget_scans = 0;
   double processing_time_s = kNa;        // per scan (wire: 0.01 ms)
-  double latency_s = kNa;                // radar stamp to CAN transmission (wire: 0.1 ms)
+  double latency_s = kNa;                // radar stamp to CAN transmission (wire: 0.1 ms, 0 .. 9e9 s)
 };
 
 // ---- the signal table (drives the packer; the DBC test checks it against cfear.dbc) --------
