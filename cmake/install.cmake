@@ -9,6 +9,10 @@
 # Everything is installed as component `cfeard`; the package contains that component only, so a
 # stray install() rule elsewhere cannot leak files into it. Each piece is guarded so the tree
 # configures while the daemon, the tool, the DBC or the config are still being written.
+#
+# /etc/cfeard and /lib/systemd/system are absolute destinations (outside the /usr prefix): stage
+# an installation with `DESTDIR=/tmp/stage cmake --install <build>`, not with `--prefix`, which
+# does not move them.
 
 # A package for Debian installs under /usr (the unit file and /etc sit outside the prefix).
 if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)

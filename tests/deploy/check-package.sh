@@ -6,7 +6,8 @@
 #  1. cpack -G DEB makes exactly cfeard_<VERSION>_<DEB_ARCH>.deb
 #  2. dpkg-deb --contents: every file is in the layout (/usr/bin/cfeard, /usr/bin/cfear,
 #     /etc/cfeard/cfeard.toml, /lib/systemd/system/cfeard.service, /usr/share/cfeard/*,
-#     /usr/share/doc/cfeard/*), all of those are there, owned by root, binaries 0755
+#     /usr/share/doc/cfeard/*), all of those are there, owned by root, binaries 0755; and
+#     `DESTDIR=… cmake --install` produces the same files
 #  3. dpkg-deb --info: name, version, architecture; conffiles = the config; maintainer scripts
 #     present, executable and valid sh
 #  4. Depends: names the Debian package of every shared library the binaries need (found
@@ -60,6 +61,17 @@ while read -r mode owner _ _ _ path; do
   [ "$owner" = "root/root" ] || fail "$path owned by $owner"
 done <"$work/contents"
 ok "layout: $(grep -vc '/$' "$work/contents") files, $(grep -c '/$' "$work/contents") directories"
+
+# `cmake --install` (staged with DESTDIR) lays out exactly what the package contains.
+DESTDIR="$work/stage" cmake --install "$build" --component cfeard >"$work/install.log" 2>&1 \
+  || { cat "$work/install.log"; fail "cmake --install"; }
+(cd "$work/stage" && find . -type f | sort) >"$work/installed-files"
+grep -v '/$' "$work/contents" | awk '{ print $6 }' | sort >"$work/package-files"
+if diff "$work/installed-files" "$work/package-files" >"$work/layout.diff"; then
+  ok "cmake --install layout = package layout"
+else
+  fail "cmake --install and the package differ:"; cat "$work/layout.diff"
+fi
 
 # --- 3. control ------------------------------------------------------------------------------
 field() { dpkg-deb --field "$deb" "$1"; }
