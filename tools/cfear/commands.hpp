@@ -1,0 +1,12 @@
+#pragma once
+// The `cfear` subcommands implemented in this folder.
+namespace CLI {
+class App;
+}
+
+namespace cfear::cli {
+
+void add_replay_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
+
+}  // namespace cfear::cli
