@@ -1,0 +1,56 @@
+# libFuzzer targets (clang only): the Navtech stream decoder and the CAN consumer decoder.
+# Each ctest entry (label fuzz) runs a target for a bounded time from a seed corpus generated
+# from the golden vectors; a crash, hang, sanitizer report or heap allocation on the decode
+# path fails it.
+if(CFEAR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CFEAR_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  set(CFEAR_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz ctest entry runs")
+
+  # The decoders, recompiled with coverage instrumentation for libFuzzer.
+  get_target_property(_fw_sources cfear_firmware_if SOURCES)
+  get_target_property(_fw_dir cfear_firmware_if SOURCE_DIR)
+  list(TRANSFORM _fw_sources PREPEND "${_fw_dir}/")
+  add_library(cfear_firmware_if_fuzzcov STATIC ${_fw_sources})
+  target_include_directories(cfear_firmware_if_fuzzcov PUBLIC ${_fw_dir}/include)
+  target_compile_options(cfear_firmware_if_fuzzcov PRIVATE -fsanitize=fuzzer-no-link)
+  cfear_warnings(cfear_firmware_if_fuzzcov)
+
+  add_executable(fuzz_seeds fuzz_seeds.cpp)
+  target_link_libraries(fuzz_seeds PRIVATE cfear::firmware_if)
+  target_include_directories(fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  cfear_warnings(fuzz_seeds)
+  add_dependencies(tests-fuzz fuzz_seeds)
+
+  set(_corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
+  add_test(NAME fuzz_seeds COMMAND fuzz_seeds ${_corpus}/seeds)
+  set_tests_properties(fuzz_seeds PROPERTIES LABELS fuzz FIXTURES_SETUP cfear_fuzz_seeds)
+
+  foreach(target navtech_stream can_consumer)
+    set(exe fuzz_${target})
+    add_executable(${exe} ${target}_fuzz.cpp)
+    target_link_libraries(${exe} PRIVATE cfear_firmware_if_fuzzcov)
+    target_compile_options(${exe} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+    cfear_warnings(${exe})
+    add_dependencies(tests-fuzz ${exe})
+    if(target STREQUAL "navtech_stream")
+      set(_seed_dir ${_corpus}/seeds/navtech)
+    else()
+      set(_seed_dir ${_corpus}/seeds/can)
+    endif()
+    # New inputs go to a scratch corpus; the seeds are read-only input. -timeout flags hangs,
+    # -rss_limit_mb runaway memory, -error_exitcode makes any finding fail the test.
+    add_test(NAME ${exe}
+      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
+              $<TARGET_FILE:${exe}> -max_total_time=${CFEAR_FUZZ_SECONDS} -timeout=10
+              -rss_limit_mb=1024 -error_exitcode=1 -timeout_exitcode=1 -print_final_stats=1
+              -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${exe}-
+              ${_corpus}/${target} ${_seed_dir})
+    set_tests_properties(${exe} PROPERTIES LABELS fuzz TIMEOUT 180
+                         FIXTURES_REQUIRED cfear_fuzz_seeds)
+  endforeach()
+  # libFuzzer needs the scratch corpus directories to exist.
+  file(MAKE_DIRECTORY ${_corpus}/navtech_stream ${_corpus}/can_consumer)
+endif()
