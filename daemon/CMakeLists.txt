@@ -20,3 +20,29 @@ target_include_directories(cfear_scan_assembler PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cfear_scan_assembler PUBLIC cfear::core)
 cfear_warnings(cfear_scan_assembler)
+
+# The daemon runtime.
+find_package(Threads REQUIRED)
+add_library(cfear_daemon
+  src/daemon.cpp
+  src/rx_worker.cpp
+  src/odometry_worker.cpp
+  src/output_worker.cpp
+  src/events.cpp
+  src/notify.cpp
+  src/logging.cpp
+  src/pose_file.cpp
+)
+add_library(cfear::daemon ALIAS cfear_daemon)
+target_include_directories(cfear_daemon PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(cfear_daemon
+  PUBLIC cfear_daemon_config cfear_scan_assembler cfear_spsc_ring cfear::core cfear::firmware_if
+         cfear_can_drivers cfear_gpio cfear_navtech_client Threads::Threads
+  PRIVATE spdlog::spdlog PkgConfig::SYSTEMD)
+cfear_warnings(cfear_daemon)
+
+add_executable(cfeard src/main.cpp)
+target_link_libraries(cfeard PRIVATE cfear_daemon spdlog::spdlog)
+cfear_warnings(cfeard)
+install(TARGETS cfeard RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})

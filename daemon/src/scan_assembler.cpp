@@ -43,6 +43,8 @@ void ScanAssembler::finish_scan(std::size_t& emitted, bool force_drop) {
   out.received = b.received;
   out.last_recv_ns = b.last_recv_ns;
   out.reset = b.reset;
+  // More azimuths lost than one rotation holds: whole rotations vanished before this one.
+  if (expected > 0 && b.overflow_losses >= expected) out.lost_rotations = b.overflow_losses / expected;
   if (force_drop || too_few || b.received == 0) {
     out.fate = b.overflow_losses > 0 ? ScanFate::Overflow : ScanFate::Incomplete;
     // A reset that was flagged on a dropped scan still applies to the next one.

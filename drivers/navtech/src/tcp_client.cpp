@@ -43,7 +43,7 @@ void TcpClient::close() noexcept {
 }
 
 std::string TcpClient::connect(const std::string& host, std::uint16_t port, std::uint32_t timeout_ms,
-                               const std::atomic<bool>* cancel) {
+                               const std::function<bool()>& keep_going) {
   close();
   const std::string where = host + ":" + std::to_string(port);
   addrinfo hints{};
@@ -70,7 +70,7 @@ std::string TcpClient::connect(const std::string& host, std::uint16_t port, std:
     }
     bool done = rc == 0;
     while (!done) {
-      if (cancel != nullptr && cancel->load()) {
+      if (keep_going && !keep_going()) {
         ::close(fd);
         ::freeaddrinfo(found);
         return "connect " + where + ": cancelled";

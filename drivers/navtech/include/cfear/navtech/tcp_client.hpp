@@ -2,8 +2,8 @@
 // TCP transport to a Navtech radar: connect with a timeout (cancellable), TCP_NODELAY and
 // keep-alive, receive straight into the Colossus StreamDecoder's buffer, send whole messages.
 // No threads here; every call returns within its timeout.
-#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -18,10 +18,11 @@ class TcpClient {
   TcpClient(const TcpClient&) = delete;
   TcpClient& operator=(const TcpClient&) = delete;
 
-  // Connects to host:port within timeout_ms, checking `cancel` every 50 ms. Returns an empty
-  // string on success, else a message ("connect 127.0.0.1:6317: Connection refused").
+  // Connects to host:port within timeout_ms. `keep_going` (optional) is called every 50 ms
+  // while waiting; returning false cancels. Returns an empty string on success, else a
+  // message ("connect 127.0.0.1:6317: Connection refused").
   std::string connect(const std::string& host, std::uint16_t port, std::uint32_t timeout_ms,
-                      const std::atomic<bool>* cancel = nullptr);
+                      const std::function<bool()>& keep_going = {});
   void close() noexcept;
   bool is_open() const noexcept { return fd_ >= 0; }
 

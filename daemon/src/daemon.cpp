@@ -1,0 +1,213 @@
+// Daemon: builds everything up front, runs the three workers, supervises them.
+#include "cfear/daemon/daemon.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <spdlog/spdlog.h>
+
+#include <cstring>
+#include <thread>
+
+#include "cfear/daemon/events.hpp"
+#include "cfear/daemon/notify.hpp"
+#include "shared.hpp"
+
+namespace cfear::daemon {
+
+Shared::Shared(const DaemonConfig& c)
+    : config(c),
+      arena(static_cast<std::size_t>(c.capacity.ring_scans) * c.capacity.max_azimuths * c.capacity.max_bins),
+      azimuths(static_cast<std::size_t>(c.capacity.ring_scans) * c.capacity.max_azimuths,
+               [this, &c](AzimuthSlot& slot, std::size_t i) {
+                 // One slot more than the capacity (the ring keeps one empty): wrap onto the arena.
+                 const std::size_t slots = static_cast<std::size_t>(c.capacity.ring_scans) * c.capacity.max_azimuths;
+                 slot.bins = arena.data() + (i % slots) * c.capacity.max_bins;
+               }),
+      results(16),
+      rx_events(256),
+      odometry_events(256) {}
+
+namespace {
+
+constexpr std::int64_t kTickNs = 20'000'000;
+
+std::string ms(std::int64_t ns) {
+  return fmt::format("{:.1f}ms", static_cast<double>(ns) * 1e-6);
+}
+
+void apply_realtime(std::thread& t, const char* name, const RealtimeConfig& rt) {
+  if (rt.priority > 0) {
+    sched_param p{};
+    p.sched_priority = static_cast<int>(rt.priority);
+    if (const int err = pthread_setschedparam(t.native_handle(), SCHED_FIFO, &p); err != 0)
+      throw StartError(fmt::format("realtime.priority = {}: SCHED_FIFO for the {} thread not permitted: {} "
+                                   "(needs CAP_SYS_NICE or LimitRTPRIO= in the unit)",
+                                   rt.priority, name, std::strerror(err)));
+  }
+  if (rt.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(static_cast<std::size_t>(rt.cpu), &set);
+    if (const int err = pthread_setaffinity_np(t.native_handle(), sizeof set, &set); err != 0)
+      throw StartError(fmt::format("realtime.cpu = {}: cannot pin the {} thread: {}", rt.cpu, name, std::strerror(err)));
+  }
+}
+
+}  // namespace
+
+struct Daemon::Impl {
+  explicit Impl(DaemonConfig c, DaemonOptions options)
+      : config(std::move(c)), shared(config) {
+    OutputResources res;
+    cfear::can::SinkOptions sink_options;
+    sink_options.candump_interface = config.can.candump_interface;
+    for (const std::string& spec : config.can.sinks) {
+      try {
+        res.sinks.push_back(cfear::can::make_sink(spec, sink_options));
+      } catch (const cfear::can::SinkError& e) {
+        throw StartError(std::string("can.sinks: ") + e.what());
+      }
+    }
+    for (auto& sink : options.extra_sinks) res.sinks.push_back(std::move(sink));
+    if (options.gpio != nullptr) {
+      res.gpio = options.gpio;
+    } else if (config.gpio.enabled) {
+      try {
+        gpio = cfear::gpio::open_gpiod(config.gpio.chip, config.gpio.heartbeat_line, config.gpio.fault_line);
+      } catch (const cfear::gpio::GpioError& e) {
+        throw StartError(e.what());
+      }
+      res.gpio = gpio.get();
+    } else {
+      gpio = std::make_unique<cfear::gpio::NullOutputs>();
+      res.gpio = gpio.get();
+    }
+    if (!config.pose_file.path.empty()) {
+      try {
+        res.pose_file = std::make_unique<PoseFile>(
+            config.pose_file.path, config.pose_file.format == "kitti" ? PoseFile::Format::Kitti : PoseFile::Format::Tum);
+      } catch (const std::runtime_error& e) {
+        throw StartError(e.what());
+      }
+    }
+    rx = make_rx_worker(shared);
+    odometry = make_odometry_worker(shared);
+    output = make_output_worker(shared, std::move(res));
+  }
+
+  std::string status_line() const {
+    const Counters& c = shared.counters;
+    return fmt::format(
+        "{} scans={} processed={} dropped={} (incomplete {}, overflow {}, over-budget {}, invalid {}) "
+        "latency p50={} p99={} proc={} connects={} can-dropped={}",
+        to_string(c.radar_state.load()), c.scans_seen(), c.processed.load(), c.dropped(),
+        c.dropped_incomplete.load(), c.dropped_overflow.load(), c.dropped_over_budget.load(),
+        c.dropped_invalid.load(), ms(c.latency_p50_ns.load()), ms(c.latency_p99_ns.load()),
+        ms(c.last_processing_ns.load()), c.connects.load(), c.can_frames_dropped.load());
+  }
+
+  // The name of a thread whose heartbeat is older than the stall timeout, or nullptr.
+  const char* stalled(std::int64_t now) const {
+    const std::int64_t limit = static_cast<std::int64_t>(config.supervision.stall_timeout_ms) * 1'000'000;
+    if (now - shared.rx_beat.last_ns.load() > limit) return "rx";
+    if (now - shared.odometry_beat.last_ns.load() > limit) return "odometry";
+    if (now - shared.output_beat.last_ns.load() > limit) return "output";
+    return nullptr;
+  }
+
+  void join() {
+    shared.stop.store(true);
+    for (std::thread* t : {&rx_thread, &odometry_thread, &output_thread})
+      if (t->joinable()) t->join();
+  }
+
+  int run() {
+    if (config.realtime.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+      throw StartError(fmt::format("realtime.lock_memory: mlockall failed: {} (needs CAP_IPC_LOCK or "
+                                   "LimitMEMLOCK=infinity in the unit)", std::strerror(errno)));
+    const std::int64_t t0 = mono_ns();
+    for (Heartbeat* h : {&shared.rx_beat, &shared.odometry_beat, &shared.output_beat}) h->last_ns.store(t0);
+    rx_thread = std::thread([this] { rx->run(); });
+    odometry_thread = std::thread([this] { odometry->run(); });
+    output_thread = std::thread([this] { output->run(); });
+    pthread_setname_np(rx_thread.native_handle(), "cfeard-rx");
+    pthread_setname_np(odometry_thread.native_handle(), "cfeard-odometry");
+    pthread_setname_np(output_thread.native_handle(), "cfeard-output");
+    try {
+      apply_realtime(rx_thread, "rx", config.realtime);
+      apply_realtime(odometry_thread, "odometry", config.realtime);
+    } catch (...) {
+      join();
+      throw;
+    }
+
+    auto& log = *spdlog::default_logger();
+    RateLimiter limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
+    RateLimiter stall_limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
+    const std::int64_t status_ns = static_cast<std::int64_t>(config.supervision.status_interval_ms) * 1'000'000;
+    const std::int64_t ping_ns = notifier.watchdog_ns() / 2;
+    log.info("cfeard started: radar {}:{}, preset {}, {} CAN sink(s), watchdog {}", config.radar.address,
+             config.radar.port, config.estimator.preset, config.can.sinks.size(),
+             ping_ns > 0 ? ms(notifier.watchdog_ns()) : std::string("off"));
+    // Up and publishing status: the radar's presence is a state, not a start condition.
+    notifier.status(status_line());
+    notifier.ready();
+    std::int64_t next_status = t0 + status_ns, next_ping = t0, next_log = t0 + 10 * status_ns;
+    while (!stop_requested.load()) {
+      sleep_ns(kTickNs);
+      const std::int64_t now = mono_ns();
+      drain_events(shared.rx_events, limiter, log, now);
+      drain_events(shared.odometry_events, limiter, log, now);
+      if (now >= next_status) {
+        notifier.status(status_line());
+        next_status = now + status_ns;
+      }
+      if (now >= next_log) {
+        log.info("status: {}", status_line());
+        next_log = now + 10 * status_ns;
+      }
+      if (ping_ns > 0 && now >= next_ping) {
+        if (const char* name = stalled(now)) {
+          std::uint64_t suppressed = 0;
+          if (stall_limiter.allow(0, now, suppressed))
+            log.error("{} thread stalled for more than {} ms: withholding the watchdog ping", name,
+                      config.supervision.stall_timeout_ms);
+        } else {
+          notifier.watchdog();
+        }
+        next_ping = now + ping_ns;
+      }
+    }
+    notifier.stopping();
+    join();
+    const std::int64_t now = mono_ns();
+    drain_events(shared.rx_events, limiter, log, now);
+    drain_events(shared.odometry_events, limiter, log, now);
+    log.info("cfeard stopped: {}", status_line());
+    log.flush();
+    return 0;
+  }
+
+  DaemonConfig config;
+  Shared shared;
+  Notifier notifier;
+  std::unique_ptr<cfear::gpio::Outputs> gpio;
+  std::unique_ptr<Worker> rx, odometry, output;
+  std::thread rx_thread, odometry_thread, output_thread;
+  std::atomic<bool> stop_requested{false};
+};
+
+Daemon::Daemon(DaemonConfig config, DaemonOptions options)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(options))) {}
+
+Daemon::~Daemon() { impl_->join(); }
+
+int Daemon::run() { return impl_->run(); }
+void Daemon::request_stop() noexcept { impl_->stop_requested.store(true); }
+const Counters& Daemon::counters() const noexcept { return impl_->shared.counters; }
+DaemonHooks& Daemon::hooks() noexcept { return impl_->shared.hooks; }
+std::string Daemon::status_line() const { return impl_->status_line(); }
+
+}  // namespace cfear::daemon

@@ -1,0 +1,143 @@
+// odometry thread: azimuth ring -> scan assembler -> cfear::Odometry -> result ring.
+// Every finished rotation ends in exactly one counter: processed or dropped with a reason.
+#include <cmath>
+#include <cstdio>
+
+#include "cfear/daemon/scan_assembler.hpp"
+#include "cfear/odometry.hpp"
+#include "shared.hpp"
+
+namespace cfear::daemon {
+namespace {
+
+constexpr std::int64_t kIdleSleepNs = 1'000'000;
+
+class OdometryWorker final : public Worker {
+ public:
+  explicit OdometryWorker(Shared& s)
+      : s_(s),
+        assembler_(s.config.capacity.max_azimuths, s.config.capacity.max_bins,
+                   s.config.assembly.max_missing_share),
+        odometry_(s.config.estimator.core),
+        budget_ns_(static_cast<std::int64_t>(s.config.budget.budget_ms * 1e6)),
+        reset_gap_ns_(static_cast<std::int64_t>(s.config.assembly.reset_gap_ms) * 1'000'000) {}
+
+  void run() override {
+    while (!s_.stop.load(std::memory_order_relaxed)) {
+      if (s_.hooks.stall_odometry.load(std::memory_order_relaxed)) {  // test hook: a wedged thread
+        sleep_ns(kIdleSleepNs);
+        continue;
+      }
+      s_.odometry_beat.beat();
+      const AzimuthSlot* slot = s_.azimuths.front();
+      if (slot == nullptr) {
+        sleep_ns(kIdleSleepNs);
+        continue;
+      }
+      const std::size_t finished = assembler_.add(*slot);
+      s_.azimuths.pop();  // the assembler copied what it needs
+      publish_assembler_stats();
+      for (std::size_t i = 0; i < finished; ++i) handle(assembler_.finished(i));
+    }
+  }
+
+ private:
+  void publish_assembler_stats() noexcept {
+    const AssemblerStats& a = assembler_.stats();
+    s_.counters.duplicates.store(a.duplicates, std::memory_order_relaxed);
+    s_.counters.late_azimuths.store(a.late, std::memory_order_relaxed);
+    s_.counters.out_of_order.store(a.out_of_order, std::memory_order_relaxed);
+    if (a.sweep_resets != sweep_resets_) {
+      sweep_resets_ = a.sweep_resets;
+      bump(s_.counters.sweep_resets);
+      s_.odometry_event(Event::make(EventKind::SweepReset));
+    }
+  }
+
+  void handle(const AssembledScan& scan) {
+    // Whole rotations the rx thread lost to a full ring never reach the assembler as scans.
+    if (scan.expected > 0 && scan.lost_rotations > 0) {
+      bump(s_.counters.dropped_overflow, scan.lost_rotations);
+      s_.odometry_event(Event::make(EventKind::ScanOverflow, 0, 0, "whole rotations lost to a full receive ring"));
+    }
+    if (scan.fate == ScanFate::Incomplete) {
+      bump(s_.counters.dropped_incomplete);
+      s_.odometry_event(Event::make(EventKind::ScanIncomplete, scan.received, scan.expected));
+      return;
+    }
+    if (scan.fate == ScanFate::Overflow) {
+      bump(s_.counters.dropped_overflow);
+      s_.odometry_event(Event::make(EventKind::ScanOverflow, 0, 0, "azimuths lost to a full receive ring"));
+      return;
+    }
+    // Back-pressure: a whole newer rotation is already waiting, so this one is stale.
+    if (s_.azimuths.size() >= scan.expected) {
+      bump(s_.counters.dropped_overflow);
+      s_.odometry_event(Event::make(EventKind::ScanOverflow, 0, 0, "odometry behind: oldest scan dropped"));
+      return;
+    }
+    const std::int64_t stamp = cfear::reference_time_ns(scan.view);
+    if (scan.reset) {
+      odometry_.reset();
+      bump(s_.counters.estimator_resets);
+    } else if (have_last_ && std::llabs(stamp - last_stamp_) > reset_gap_ns_) {
+      odometry_.reset();
+      bump(s_.counters.estimator_resets);
+      s_.odometry_event(Event::make(EventKind::EstimatorReset, stamp - last_stamp_));
+    }
+    const std::int64_t t0 = mono_ns();
+    const cfear::Result& r = odometry_.process(scan.view);
+    const std::int64_t took = mono_ns() - t0;
+    s_.counters.last_processing_ns.store(took, std::memory_order_relaxed);
+    if (took > s_.counters.max_processing_ns.load(std::memory_order_relaxed))
+      s_.counters.max_processing_ns.store(took, std::memory_order_relaxed);
+    if (r.status == cfear::Status::InvalidInput) {
+      bump(s_.counters.dropped_invalid);
+      s_.odometry_event(Event::make(EventKind::ScanInvalid, 0, 0, cfear::to_string(r.input_error)));
+      return;
+    }
+    have_last_ = true;
+    last_stamp_ = stamp;
+    if (took > budget_ns_) {
+      bump(s_.counters.dropped_over_budget);
+      s_.odometry_event(Event::make(EventKind::ScanOverBudget, took, budget_ns_));
+      return;
+    }
+    ScanReport* out = s_.results.write_slot();
+    if (out == nullptr) {  // output thread wedged (e.g. a slow pose file): keep going
+      bump(s_.counters.dropped_overflow);
+      s_.odometry_event(Event::make(EventKind::ScanOverflow, 0, 0, "output queue full"));
+      return;
+    }
+    out->sequence = sequence_++;
+    out->stamp_ns = r.stamp_ns;
+    out->status = r.status;
+    out->pose = r.pose;
+    out->velocity = r.velocity;
+    out->var_x = r.covariance[0];
+    out->var_y = r.covariance[4];
+    out->var_yaw = r.covariance[8];
+    out->correspondences = r.quality.correspondences;
+    out->min_eigenvalue = r.quality.min_information_eigenvalue;
+    out->processing_ns = took;
+    out->last_recv_ns = scan.last_recv_ns;
+    s_.results.commit();
+    bump(s_.counters.processed);
+  }
+
+  Shared& s_;
+  ScanAssembler assembler_;
+  cfear::Odometry odometry_;
+  std::int64_t budget_ns_;
+  std::int64_t reset_gap_ns_;
+  std::uint64_t sweep_resets_ = 0;
+  std::uint64_t sequence_ = 0;
+  bool have_last_ = false;
+  std::int64_t last_stamp_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Worker> make_odometry_worker(Shared& shared) { return std::make_unique<OdometryWorker>(shared); }
+
+}  // namespace cfear::daemon

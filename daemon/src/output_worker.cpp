@@ -1,0 +1,205 @@
+// output thread: result ring -> CAN frame sets (firmware_if packer) -> every sink, pose file,
+// GPIO heartbeat/fault. With no scans flowing it still sends a status-only set per cycle,
+// so a consumer sees "radar lost" / "fault" instead of silence.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "cfear/can/packer.hpp"
+#include "shared.hpp"
+
+namespace cfear::daemon {
+namespace {
+
+namespace cc = cfear::can;
+constexpr std::int64_t kIdleSleepNs = 1'000'000;
+constexpr std::int64_t kCycleNs = cc::kCycleTimeMs * 1'000'000;
+constexpr std::int64_t kServiceNs = 100'000'000;
+
+// Latency histogram: 10 us buckets up to 100 ms, one overflow bucket.
+class LatencyHistogram {
+ public:
+  void add(std::int64_t ns) noexcept {
+    const std::int64_t b = std::clamp<std::int64_t>(ns / kBucketNs, 0, kBuckets - 1);
+    ++counts_[static_cast<std::size_t>(b)];
+    ++total_;
+    max_ = std::max(max_, ns);
+  }
+  std::int64_t percentile(double p) const noexcept {
+    if (total_ == 0) return 0;
+    const auto rank = static_cast<std::uint64_t>(std::ceil(p * static_cast<double>(total_)));
+    std::uint64_t seen = 0;
+    for (std::size_t i = 0; i < counts_.size(); ++i) {
+      seen += counts_[i];
+      if (seen >= rank) return static_cast<std::int64_t>(i + 1) * kBucketNs;  // bucket upper edge
+    }
+    return max_;
+  }
+  std::int64_t max() const noexcept { return max_; }
+
+ private:
+  static constexpr std::int64_t kBucketNs = 10'000;
+  static constexpr std::int64_t kBuckets = 10'001;
+  std::array<std::uint64_t, kBuckets> counts_{};
+  std::uint64_t total_ = 0;
+  std::int64_t max_ = 0;
+};
+
+cc::State state_of(cfear::Status s) noexcept {
+  switch (s) {
+    case cfear::Status::Ok: return cc::State::Ok;
+    case cfear::Status::Initialising: return cc::State::Initialising;
+    case cfear::Status::Degraded:
+    case cfear::Status::PredictionOnly: return cc::State::Degraded;
+    case cfear::Status::InvalidInput: return cc::State::Fault;
+  }
+  return cc::State::Fault;
+}
+
+class OutputWorker final : public Worker {
+ public:
+  OutputWorker(Shared& s, OutputResources r)
+      : s_(s), res_(std::move(r)), packer_(cc::Layout{s.config.can.base_id, s.config.can.extended_ids}) {
+    for (const auto& sink : res_.sinks) was_up_.push_back(sink->up());
+    res_.gpio->set_fault(true);
+  }
+
+  void run() override {
+    std::int64_t next_service = 0;
+    while (!s_.stop.load(std::memory_order_relaxed)) {
+      s_.output_beat.beat();
+      const std::int64_t now = mono_ns();
+      if (now >= next_service) {
+        service(now);
+        next_service = now + kServiceNs;
+      }
+      if (const ScanReport* r = s_.results.front()) {
+        publish(*r);
+        s_.results.pop();
+        continue;
+      }
+      if (now - last_set_ns_ >= 2 * kCycleNs && now - last_status_ns_ >= kCycleNs) status_only(now);
+      update_fault(now);
+      sleep_ns(kIdleSleepNs);
+    }
+    for (auto& sink : res_.sinks) sink->flush();
+    res_.gpio->set_fault(true);
+  }
+
+ private:
+  void publish(const ScanReport& r) {
+    cc::OdometrySet set;
+    set.stamp_ns = r.stamp_ns;
+    set.x_m = r.pose.x;
+    set.y_m = r.pose.y;
+    set.yaw_rad = r.pose.yaw;
+    set.std_x_m = std::sqrt(std::max(r.var_x, 0.0));
+    set.std_y_m = std::sqrt(std::max(r.var_y, 0.0));
+    set.std_yaw_rad = std::sqrt(std::max(r.var_yaw, 0.0));
+    set.vx_mps = r.velocity.vx;
+    set.vy_mps = r.velocity.vy;
+    set.yaw_rate_radps = r.velocity.yaw_rate;
+    set.correspondences = r.correspondences;
+    set.min_eigenvalue = r.min_eigenvalue;
+    set.state = state_of(r.status);
+    set.processing_time_s = static_cast<double>(r.processing_ns) * 1e-9;
+    const std::int64_t wall = wall_ns();
+    set.latency_s = static_cast<double>(wall - r.stamp_ns) * 1e-9;
+    send(set, wall);
+    const std::int64_t done = mono_ns();
+    latency_.add(done - r.last_recv_ns);
+    s_.counters.latency_p50_ns.store(latency_.percentile(0.5), std::memory_order_relaxed);
+    s_.counters.latency_p99_ns.store(latency_.percentile(0.99), std::memory_order_relaxed);
+    s_.counters.latency_max_ns.store(latency_.max(), std::memory_order_relaxed);
+    bump(s_.counters.sets_published);
+    if (res_.pose_file) res_.pose_file->write(r.stamp_ns, r.pose);
+    heartbeat_ = !heartbeat_;
+    res_.gpio->set_heartbeat(heartbeat_);
+    last_state_ = set.state;
+    last_set_ns_ = done;
+    update_fault(done);
+  }
+
+  void status_only(std::int64_t now) {
+    cc::OdometrySet set;  // every value "not available"
+    const RadarState radar = s_.counters.radar_state.load();
+    set.state = radar == RadarState::Fault ? cc::State::Fault
+                : radar == RadarState::Streaming ? cc::State::Initialising
+                                                 : cc::State::RadarLost;
+    send(set, wall_ns());
+    bump(s_.counters.status_sets);
+    last_state_ = set.state;
+    last_status_ns_ = now;
+  }
+
+  void send(cc::OdometrySet& set, std::int64_t wall) {
+    set.sequence = sequence_++;  // one sequence over every set, so consumers can group frames
+    set.dropped_scans = static_cast<std::uint16_t>(s_.counters.dropped() & 0xFFFFU);
+    set.over_budget_scans = static_cast<std::uint16_t>(s_.counters.dropped_over_budget.load() & 0xFFFFU);
+    const cc::FrameSet frames = packer_.pack(set);
+    for (auto& sink : res_.sinks) {
+      for (const cc::Frame& f : frames) {
+        switch (sink->write(f, wall)) {
+          case cc::WriteResult::Ok: bump(s_.counters.can_frames_written); break;
+          case cc::WriteResult::QueueFull:
+          case cc::WriteResult::Down: bump(s_.counters.can_frames_dropped); break;
+          case cc::WriteResult::Error: bump(s_.counters.can_errors); break;
+        }
+      }
+      sink->flush();
+    }
+  }
+
+  void update_fault(std::int64_t now) {
+    const bool fresh = now - last_set_ns_ < 2 * kCycleNs;
+    const bool good = last_state_ == cc::State::Ok || last_state_ == cc::State::Degraded;
+    res_.gpio->set_fault(!(fresh && good));
+  }
+
+  // Error frames, re-opening, and reporting sink state changes (a normal thread: logs directly).
+  void service(std::int64_t now) {
+    for (std::size_t i = 0; i < res_.sinks.size(); ++i) {
+      auto& sink = *res_.sinks[i];
+      sink.service(now);
+      const bool up = sink.up();
+      if (up != was_up_[i]) {
+        if (up) spdlog::info("CAN sink {}: up again", sink.name());
+        else spdlog::error("CAN sink {}: down: {}", sink.name(), sink.last_error());
+        was_up_[i] = up;
+      }
+      const cc::SinkStats& st = sink.stats();
+      const std::uint64_t problems = st.dropped_full + st.dropped_down + st.errors;
+      if (problems != reported_problems_[i % reported_problems_.size()]) {
+        reported_problems_[i % reported_problems_.size()] = problems;
+        std::uint64_t suppressed = 0;
+        if (limiter_.allow(i, now, suppressed))
+          spdlog::warn("CAN sink {}: {} frames dropped (queue full {}, down {}), {} errors, {} bus-off{}", sink.name(),
+                       st.dropped_full + st.dropped_down, st.dropped_full, st.dropped_down, st.errors, st.bus_off,
+                       suppressed ? fmt::format(" ({} similar suppressed)", suppressed) : std::string());
+      }
+    }
+  }
+
+  Shared& s_;
+  OutputResources res_;
+  cc::Packer packer_;
+  LatencyHistogram latency_;
+  std::vector<bool> was_up_;
+  std::array<std::uint64_t, 16> reported_problems_{};
+  RateLimiter limiter_{static_cast<std::int64_t>(s_.config.log.repeat_interval_ms) * 1'000'000};
+  bool heartbeat_ = false;
+  cc::State last_state_ = cc::State::NotAvailable;
+  std::int64_t last_set_ns_ = -(1LL << 62);
+  std::int64_t last_status_ns_ = -(1LL << 62);
+  std::uint32_t sequence_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Worker> make_output_worker(Shared& shared, OutputResources resources) {
+  return std::make_unique<OutputWorker>(shared, std::move(resources));
+}
+
+}  // namespace cfear::daemon
