@@ -54,3 +54,11 @@ if(TARGET cfeard AND TARGET cfear)
 else()
   cfear_deploy_test("debian package" integration sh ${_d}/skip.sh "targets cfeard and cfear are not both defined in this tree yet")
 endif()
+
+# The aarch64 toolchain file, checked on every run where the cross toolchain is installed
+# (skipped otherwise): a small probe project finds and links every library cfeard uses from the
+# arm64 directories and runs under qemu-aarch64-static. The full cross build is scripts/cross-build.
+if(NOT CMAKE_CROSSCOMPILING)
+  cfear_deploy_test("aarch64 toolchain probe" integration bash ${_d}/check-cross-toolchain.sh
+                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cross-probe)
+endif()
