@@ -13,3 +13,10 @@ cfear_add_test(test_capture_source
   SOURCES test_capture_source.cpp
   LIBS cfear::capture cfear::firmware_if PkgConfig::PCAP_TEST
   LABELS unit)
+
+if(TARGET cfear::serve)
+  cfear_add_test(test_fake_radar
+    SOURCES test_fake_radar.cpp
+    LIBS cfear::serve cfear::firmware_if
+    LABELS integration TIMEOUT 60)
+endif()

@@ -229,7 +229,7 @@ struct FakeRadar::Impl {
       }
       if (!o.loop) return false;
       // Next pass: the stamps continue one rotation after the last one sent.
-      loop_offset_ns += last_stamp - pass_first_stamp + slot_period.count() * sensor.azimuths;
+      loop_offset_ns += last_stamp - pass_first_stamp + slot_period.count();
       source = factory();
       pass_scans = 0;
       ++stats.loops;
