@@ -19,4 +19,15 @@ if(TARGET cfear::serve)
     SOURCES test_fake_radar.cpp
     LIBS cfear::serve cfear::firmware_if
     LABELS integration TIMEOUT 60)
+
+  # The serve/record commands as a child process (signals, exit codes).
+  add_executable(cfear_serve_cli serve_cli_main.cpp)
+  target_link_libraries(cfear_serve_cli PRIVATE cfear::serve)
+  cfear_warnings(cfear_serve_cli)
+  cfear_add_test(test_record
+    SOURCES test_record.cpp
+    LIBS cfear::serve cfear::capture cfear::firmware_if
+    LABELS integration TIMEOUT 60)
+  target_compile_definitions(test_record PRIVATE SERVE_CLI="$<TARGET_FILE:cfear_serve_cli>")
+  add_dependencies(test_record cfear_serve_cli)
 endif()
