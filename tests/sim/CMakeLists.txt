@@ -1,0 +1,16 @@
+# Simulator tests: geometry conventions, motion distortion, trajectories, worlds, outputs,
+# statistics and calibration against the real scan (skipped without ../shared).
+find_package(PNG REQUIRED)
+
+cfear_add_test(test_sim
+  SOURCES test_conventions.cpp test_motion_distortion.cpp test_trajectory.cpp test_world.cpp
+          test_sequence.cpp test_stats.cpp
+  LIBS cfear::sim PNG::PNG
+  LABELS unit)
+
+# One executable so a missing shared folder skips it as a whole (exit 77).
+cfear_add_test(test_sim_calibration
+  SOURCES test_calibration.cpp
+  LIBS cfear::sim
+  LABELS unit
+  NO_DISCOVER)

@@ -1,0 +1,128 @@
+#include "cfear/sim/command.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "cfear/sim/oxford_writer.hpp"
+#include "cfear/sim/scan_stats.hpp"
+#include "cfear/sim/sequence.hpp"
+
+namespace cfear::sim {
+
+namespace {
+
+struct SimOptions {
+  std::string world = "urban";
+  std::uint64_t seed = 1;
+  double length_m = 2000.0;
+  double duration_s = 0.0;
+  std::uint32_t moving_vehicles = 0;
+  std::string sensor = "cts350x";
+  std::string out;
+  double max_speed = 15.0;
+  double max_yaw_rate_deg = 40.0;
+  double max_lateral_accel = 3.0;
+  bool ignore_speed_limit = false;
+  bool clockwise = false;
+  std::uint32_t stats_scans = 0;
+  std::string compare;
+  bool quiet = false;
+};
+
+int run(const SimOptions& o) {
+  const auto kind = parse_world_kind(o.world);
+  if (!kind) throw CLI::ValidationError("--world", "unknown world '" + o.world + "'");
+  SequenceSpec spec;
+  spec.world = *kind;
+  spec.seed = o.seed;
+  spec.length_m = o.length_m;
+  spec.duration_s = o.duration_s;
+  spec.moving_vehicles = o.moving_vehicles;
+  spec.sensor = o.sensor;
+  spec.clockwise = o.clockwise;
+  spec.limits.max_speed = o.max_speed;
+  spec.limits.max_yaw_rate = deg2rad(o.max_yaw_rate_deg);
+  spec.limits.max_lateral_accel = o.max_lateral_accel;
+  spec.limits.obey_world_speed_limit = !o.ignore_speed_limit;
+  const auto sequence = std::make_shared<const Sequence>(spec);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (!o.quiet) {
+    std::fprintf(stderr, "sim: %s world, seed %llu, %s, %zu scans, %.0f m driven in %.0f s\n", o.world.c_str(),
+                 static_cast<unsigned long long>(o.seed), o.sensor.c_str(), sequence->scan_count(),
+                 sequence->trajectory().length_m(),
+                 static_cast<double>(sequence->trajectory().end_ns() - sequence->trajectory().start_ns()) * 1e-9);
+  }
+  if (o.stats_scans > 0) {
+    SimSource source(sequence);
+    datasets::OwnedScan scan;
+    StatsAccumulator acc;
+    const std::size_t step = std::max<std::size_t>(1, sequence->scan_count() / o.stats_scans);
+    for (std::size_t k = 0, used = 0; used < o.stats_scans && source.next(scan); ++k) {
+      if (k % step != 0) continue;
+      acc.add(scan.bins8.data(), scan.azimuths, scan.bins, scan.bins);
+      ++used;
+    }
+    const IntensityStats sim = acc.result();
+    if (o.compare.empty()) {
+      std::printf("%s\n", format_stats(sim).c_str());
+    } else {
+      const IntensityStats real = compute_stats(read_mulran_ray_csv(o.compare));
+      std::printf("%s", format_comparison(real, sim, "real", "simulated").c_str());
+    }
+  }
+  if (!o.out.empty()) {
+    write_oxford_sequence(sequence, o.out, [&](const WriteProgress& p) {
+      if (o.quiet || (p.done % 20 != 0 && p.done != p.total)) return;
+      std::fprintf(stderr, "\rsim: scan %zu/%zu, %.1f s", p.done, p.total, elapsed());
+      if (p.done == p.total) std::fprintf(stderr, "\n");
+    });
+    if (!o.quiet) std::fprintf(stderr, "sim: wrote %s in %.1f s\n", o.out.c_str(), elapsed());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_sim_command(CLI::App& app) {
+  auto opts = std::make_shared<SimOptions>();
+  CLI::App* sub = app.add_subcommand("sim", "Simulate a Navtech radar sequence (Oxford format + ground truth)");
+  sub->add_option("--world", opts->world, "urban | suburban | open-road | tunnel | parking")
+      ->check(CLI::IsMember({"urban", "suburban", "open-road", "tunnel", "parking"}));
+  sub->add_option("--seed", opts->seed, "world, trajectory and noise seed");
+  auto* length = sub->add_option("--length-m", opts->length_m, "route length to drive (m)")->check(CLI::Range(50.0, 1e6));
+  sub->add_option("--duration-s", opts->duration_s, "drive for this long instead (s)")
+      ->check(CLI::Range(2.0, 1e6))
+      ->excludes(length);
+  sub->add_option("--moving-vehicles", opts->moving_vehicles, "number of other moving vehicles");
+  sub->add_option("--sensor", opts->sensor, "cts350x | cir204")->check(CLI::IsMember({"cts350x", "cir204"}));
+  sub->add_option("--out", opts->out, "output folder (Oxford layout)");
+  sub->add_option("--max-speed", opts->max_speed, "m/s")->check(CLI::Range(0.5, 20.0));
+  sub->add_option("--max-yaw-rate", opts->max_yaw_rate_deg, "deg/s")->check(CLI::Range(1.0, 40.0));
+  sub->add_option("--max-lateral-accel", opts->max_lateral_accel, "m/s^2")->check(CLI::Range(0.5, 9.0));
+  sub->add_flag("--ignore-speed-limit", opts->ignore_speed_limit, "drive at --max-speed even where the world's roads are slower");
+  sub->add_flag("--clockwise", opts->clockwise, "write data of a clockwise-spinning sensor (Oxford style)");
+  sub->add_option("--stats", opts->stats_scans, "print intensity statistics over this many scans");
+  sub->add_option("--compare", opts->compare, "with --stats: a real MulRan ray CSV to compare against")
+      ->check(CLI::ExistingFile);
+  sub->add_flag("--quiet", opts->quiet, "no progress on stderr");
+  sub->callback([opts, sub] {
+    if (opts->out.empty() && opts->stats_scans == 0) {
+      throw CLI::RequiredError("sim needs --out DIR and/or --stats N");
+    }
+    try {
+      run(*opts);
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError(sub->get_name(), e.what());
+    }
+  });
+}
+
+}  // namespace cfear::sim

@@ -1,0 +1,29 @@
+#include "cfear/sim/sensor_model.hpp"
+
+namespace cfear::sim {
+
+std::optional<SensorModel> sensor_preset(std::string_view name) {
+  SensorModel m;
+  m.info.azimuths = 400;
+  m.info.encoder_size = 5600;
+  m.info.rotation_hz = 4.0;
+  m.info.range_offset_m = 0.0;
+  if (name == "cts350x") {
+    m.info.model = "CTS350-X (simulated)";
+    m.info.bins = 3768;
+    m.info.range_resolution_m = 0.0438;
+    // Navtech's published azimuth shows ~80 in the first bins, gone by bin 10.
+    m.leakage_units = {80, 80, 80, 80, 80, 74, 67, 57, 42, 25};
+  } else if (name == "cir204") {
+    m.info.model = "CIR204 (simulated)";
+    m.info.bins = 3360;
+    m.info.range_resolution_m = 0.0595238;
+    // The real MulRan scan: ~32 for bins 0-4, ~5 (noise) by bin 8.
+    m.leakage_units = {32, 32, 32, 32, 32, 27, 20, 11};
+  } else {
+    return std::nullopt;
+  }
+  return m;
+}
+
+}  // namespace cfear::sim
