@@ -33,7 +33,8 @@ class LatencyHistogram {
     std::uint64_t seen = 0;
     for (std::size_t i = 0; i < counts_.size(); ++i) {
       seen += counts_[i];
-      if (seen >= rank) return static_cast<std::int64_t>(i + 1) * kBucketNs;  // bucket upper edge
+      if (seen >= rank)  // bucket upper edge; the overflow bucket reports the maximum
+        return i + 1 == counts_.size() ? max_ : static_cast<std::int64_t>(i + 1) * kBucketNs;
     }
     return max_;
   }

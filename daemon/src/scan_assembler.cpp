@@ -103,6 +103,9 @@ std::size_t ScanAssembler::add(const AzimuthSlot& slot) {
     if (open_) finish_scan(emitted, false);
     expect_start_ = false;
     if (slot.kind == AzimuthSlot::Kind::Geometry) {
+      // A new connection: sweep counters are compared within one connection only (across a
+      // reconnect the radar kept counting; a long gap resets the estimator by time instead).
+      have_sweep_ = false;
       const Geometry& g = slot.geometry;
       geometry_ = (g.azimuths <= max_azimuths_ && g.bins <= max_bins_ && g.encoder_size > 0) ? g : Geometry{};
     }

@@ -8,7 +8,8 @@
 //  - out-of-order packets are placed at their index;
 //  - packets that belong to an already finished rotation (late) are discarded;
 //  - a sweep-counter jump that is neither a small gap nor a small step back means the radar
-//    restarted: the partial scan is dropped and the scan is flagged `reset`;
+//    restarted: the partial scan is dropped and the next scan is flagged `reset` (counters
+//    are compared within one connection; a geometry marker starts a new connection);
 //  - a geometry change or disconnect ends the partial scan;
 //  - a finished scan missing more than max_missing_share of its azimuths is dropped
 //    (incomplete, or overflow when the rx thread lost azimuths to a full ring).
