@@ -30,4 +30,10 @@ if(TARGET cfear::serve)
     LABELS integration TIMEOUT 60)
   target_compile_definitions(test_record PRIVATE SERVE_CLI="$<TARGET_FILE:cfear_serve_cli>")
   add_dependencies(test_record cfear_serve_cli)
+
+  # tcpdump on lo (root): one ctest entry so that "no tcpdump / not root" is reported skipped.
+  cfear_add_test(test_tcpdump_capture
+    SOURCES test_tcpdump_capture.cpp
+    LIBS cfear::serve cfear::capture cfear::firmware_if
+    LABELS integration TIMEOUT 60 NO_DISCOVER)
 endif()
