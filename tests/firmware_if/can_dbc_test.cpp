@@ -32,7 +32,7 @@ std::uint64_t extract(const Data& d, const DbcSignal& s) {
   std::uint64_t raw = 0;
   for (unsigned i = 0; i < s.length; ++i) {
     const unsigned bit = s.start_bit + i;
-    raw |= static_cast<std::uint64_t>((d[bit / 8] >> (bit % 8)) & 1U) << i;
+    raw |= static_cast<std::uint64_t>((static_cast<unsigned>(d[bit / 8]) >> (bit % 8)) & 1U) << i;
   }
   return raw;
 }

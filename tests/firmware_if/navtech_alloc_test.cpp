@@ -1,4 +1,5 @@
-// The stream decoder allocates only in its constructor: counted with a replaced operator new.
+// The stream decoder and the CAN codec allocate only at construction: every heap allocation
+// in the measured loops is counted.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -13,17 +14,44 @@
 #include "cfear/navtech/stream_decoder.hpp"
 #include "golden.hpp"
 
+// Under ASan the sanitizer's own allocator hook sees every allocation (replacing operator new
+// would clash with its new/delete pairing checks); otherwise the global operator new is replaced.
+#if defined(__SANITIZE_ADDRESS__)
+#define CFEAR_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CFEAR_ASAN 1
+#endif
+#endif
+
 namespace {
 std::atomic<long> g_allocations{0};
 }
 
+#ifdef CFEAR_ASAN
+// Declared here: GCC does not install <sanitizer/allocator_interface.h>; libasan exports it.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void count_malloc(const volatile void*, std::size_t) { ++g_allocations; }
+void ignore_free(const volatile void*) {}
+const bool g_hooked = [] {
+  __sanitizer_install_malloc_and_free_hooks(count_malloc, ignore_free);
+  return true;
+}();
+}  // namespace
+#else
 void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
+void* operator new[](std::size_t size) { return ::operator new(size); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 using namespace cfear::navtech;
 namespace golden = cfear::test::golden;
