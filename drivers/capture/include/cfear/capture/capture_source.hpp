@@ -32,7 +32,7 @@ std::unique_ptr<ByteStream> open_byte_stream(const std::filesystem::path& path, 
 
 struct CaptureOptions {
   std::uint16_t radar_port = 6317;  // pcap: TCP port of the radar
-  double min_fill = 0.9;            // share of azimuths a rotation needs to be kept
+  double min_fill = 0.95;           // share of azimuths a rotation needs (cfeard: max_missing_share 0.05)
   std::size_t max_bins = 8192;      // decoder bin capacity
   datasets::SensorInfo fallback_sensor{};  // when the capture has no configuration message
 };

@@ -23,7 +23,7 @@ struct RotationStats {
 
 class RotationAssembler {
  public:
-  explicit RotationAssembler(double min_fill = 0.9) : min_fill_(min_fill) {}
+  explicit RotationAssembler(double min_fill = 0.95) : min_fill_(min_fill) {}
 
   // Sets the geometry (sizes the buffers); an unfinished rotation is dropped.
   void configure(const datasets::SensorInfo& sensor);

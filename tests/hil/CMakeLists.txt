@@ -1,0 +1,20 @@
+# Hardware-in-loop: user-mode Linux with real SocketCAN (label hil, run in the release tree).
+if(NOT TARGET cfear::firmware_if OR NOT TARGET cfear::can_drivers OR NOT TARGET cfear_serve_cli)
+  message(STATUS "cfear hil: firmware_if, can drivers or the serve test front end missing, hil tests skipped")
+  return()
+endif()
+
+cfear_add_test(test_hil_uml
+  SOURCES test_hil_uml.cpp
+  LIBS cfear::firmware_if cfear::can_drivers
+  LABELS hil TIMEOUT 200)
+target_compile_definitions(test_hil_uml PRIVATE
+  HIL_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  SERVE_CLI="$<TARGET_FILE:cfear_serve_cli>")
+add_dependencies(test_hil_uml cfear_serve_cli)
+if(TARGET cfeard)
+  target_compile_definitions(test_hil_uml PRIVATE CFEARD="$<TARGET_FILE:cfeard>")
+  add_dependencies(test_hil_uml cfeard)
+else()
+  target_compile_definitions(test_hil_uml PRIVATE CFEARD="")
+endif()

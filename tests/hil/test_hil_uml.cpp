@@ -1,0 +1,165 @@
+// Hardware-in-loop on a real Linux kernel: Debian's user-mode Linux boots with the host's files,
+// loads the CAN modules and creates vcan0; inside it run can-utils, the fake radar and cfeard
+// with a socketcan sink. Skipped (77) with the reason where UML cannot start, never passed.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "hil_support.hpp"
+
+using namespace cfear;
+namespace fs = std::filesystem;
+
+TEST_CASE("vcan0 in user-mode Linux carries a frame from cansend to candump") {
+  const auto work = hil::work_dir("smoke");
+  const int rc = hil::run_in_uml(work, hil::read_text(fs::path(HIL_DIR) / "smoke_vcan.sh"), 90);
+  REQUIRE(rc == 0);
+  std::size_t bad = 0;
+  const auto records = hil::read_candump(work / "smoke.candump", &bad);
+  CHECK(bad == 0);
+  REQUIRE(records.size() == 1);
+  CHECK(records[0].ifname == "vcan0");
+  CHECK(records[0].frame.id == 0x123);
+  CHECK(records[0].frame.dlc == 4);
+  CHECK(records[0].frame.data[0] == 0xDE);
+  CHECK(records[0].frame.data[3] == 0xEF);
+  CHECK_THAT(hil::read_text(work / "smoke.link"), Catch::Contains("vcan"));
+}
+
+TEST_CASE("the UML harness reports skipped, never passed, when the kernel cannot start") {
+  const auto work = hil::work_dir("no-kernel");
+  const std::string cmd = std::string("CFEAR_UML_KERNEL=/nonexistent/linux.uml '") + HIL_DIR + "/uml_run.sh' '" +
+                          work.string() + "' '" + HIL_DIR + "/smoke_vcan.sh' 10 2>'" + (work / "err").string() + "'";
+  const int status = std::system(cmd.c_str());
+  CHECK(WEXITSTATUS(status) == 77);
+  CHECK_THAT(hil::read_text(work / "err"), Catch::Contains("SKIPPED") && Catch::Contains("/nonexistent/linux.uml"));
+  // A guest script that fails makes the harness fail (when UML runs here).
+  const auto fail = hil::work_dir("guest-fails");
+  CHECK(hil::run_in_uml(fail, "exit 3\n", 60) == 3);
+}
+
+namespace {
+
+void require_cfeard() {
+  if (std::string(CFEARD).empty()) {
+    std::fprintf(stderr, "SKIPPED: cfeard is not built in this tree\n");
+    std::exit(77);
+  }
+}
+
+// cfeard's configuration for the guest: the fake radar on the guest's own loopback, a socketcan
+// sink on vcan0 and a TUM pose file.
+std::string daemon_config(const fs::path& work) {
+  return "[radar]\naddress = \"127.0.0.1\"\nport = 6317\n"
+         "[can]\nsinks = [\"socketcan:vcan0\"]\n"
+         "[pose_file]\npath = \"" + (work / "poses.tum").string() + "\"\nformat = \"tum\"\n"
+         "[log]\nlevel = \"info\"\nsink = \"console\"\n";
+}
+
+// Guest script: serve the capture in real time, candump vcan0, run cfeard until the capture
+// has been served, then SIGTERM it. `during` runs while the daemon streams (fault steps).
+std::string guest_script(const fs::path& capture, const std::string& before, const std::string& during) {
+  return std::string("cd \"$1\"\n") +
+         before +
+         "'" SERVE_CLI "' serve --capture '" + capture.string() + "' --port 6317 > serve.log 2>&1 &\n"
+         "serve=$!\n"
+         "candump -L vcan0 > can.log 2> candump.err &\n"
+         "dump=$!\n"
+         "'" CFEARD "' --config cfeard.toml > cfeard.log 2>&1 &\n"
+         "daemon=$!\n" +
+         during +
+         "wait $serve\n"
+         "sleep 0.5\n"
+         "t0=$(date +%s%N)\n"
+         "kill -TERM $daemon\n"
+         "wait $daemon\n"
+         "echo $? > cfeard.rc\n"
+         "t1=$(date +%s%N)\n"
+         "echo $(( (t1 - t0) / 1000000 )) > stop_ms\n"
+         "kill $dump 2>/dev/null\n"
+         "for p in $(jobs -p); do kill $p 2>/dev/null; done\n"
+         "wait\n"
+         "exit 0\n";
+}
+
+}  // namespace
+
+TEST_CASE("cfeard publishes valid odometry frames on vcan0 inside user-mode Linux") {
+  require_cfeard();
+  const fs::path capture = hil::sim_capture(5.0);  // 20 scans
+  REQUIRE_FALSE(capture.empty());
+  const auto work = hil::work_dir("cfeard-vcan");
+  std::ofstream(work / "cfeard.toml") << daemon_config(work);
+  const int rc = hil::run_in_uml(work, guest_script(capture, "", ""), 150);
+  INFO("cfeard log:\n" << hil::read_text(work / "cfeard.log"));
+  INFO("serve log:\n" << hil::read_text(work / "serve.log"));
+  REQUIRE(rc == 0);
+  CHECK(hil::read_text(work / "cfeard.rc") == "0\n");
+  CHECK(std::stoi(hil::read_text(work / "stop_ms")) < 1500);  // clean exit within ~1 s
+
+  std::size_t bad_lines = 0;
+  const auto records = hil::read_candump(work / "can.log", &bad_lines);
+  CHECK(bad_lines == 0);
+  const auto d = hil::decode(records);
+  CHECK(d.foreign_ids == 0);
+  CHECK(d.stats.bad_crc == 0);
+  CHECK(d.stats.bad_length == 0);
+  CHECK(d.stats.counter_errors <= can::kMessageCount);  // only the first frame of each message
+  CHECK(d.frames % can::kMessageCount == 0);
+  const auto poses = hil::read_tum(work / "poses.tum");
+  REQUIRE(poses.size() >= 15);  // 20 scans served; the first is the reference
+  // Every processed scan's set came over the bus and decodes to the pose file's values.
+  REQUIRE(d.sets.size() >= poses.size());
+  std::size_t matched = 0, mismatched = 0;
+  for (const auto& p : poses) {
+    for (const auto& s : d.sets) {
+      if (!s.stamp_ns || std::fabs(static_cast<double>(*s.stamp_ns) * 1e-9 - p.t) > 2e-4) continue;
+      ++matched;
+      const bool ok = std::fabs(s.x_m - p.x) < 2e-3 && std::fabs(s.y_m - p.y) < 2e-3 &&
+                      std::fabs(std::remainder(s.yaw_rad - p.yaw, 2 * M_PI)) < 5e-4;
+      mismatched += !ok;
+      break;
+    }
+  }
+  CHECK(matched == poses.size());
+  CHECK(mismatched == 0);
+  // The sequence travels: the car drove forward (the simulator's urban route).
+  CHECK(std::hypot(poses.back().x, poses.back().y) > 1.0);
+}
+
+TEST_CASE("inside UML a full CAN queue is counted without blocking, and a downed link recovers") {
+  require_cfeard();
+  const fs::path capture = hil::sim_capture(5.0);
+  REQUIRE_FALSE(capture.empty());
+  const auto work = hil::work_dir("cfeard-faults");
+  std::ofstream(work / "cfeard.toml") << daemon_config(work);
+  // vcan has no queue of its own (qdisc noqueue): give it a one-frame TX queue behind a slow
+  // token bucket, so a set of 8 frames overflows it and write() fails with ENOBUFS.
+  const std::string before =
+      "ip link set vcan0 txqueuelen 1\n"
+      "tc qdisc add dev vcan0 root tbf rate 20kbit burst 32 limit 16 || exit 10\n";
+  const std::string during =
+      "sleep 2\n"
+      "tc qdisc del dev vcan0 root\n"   // queue back to normal
+      "ip link set vcan0 down\n"
+      "sleep 1\n"
+      "ip link set vcan0 up\n"
+      "candump -L vcan0 > can-after.log 2>&1 &\n";
+  const int rc = hil::run_in_uml(work, guest_script(capture, before, during), 150);
+  const std::string log = hil::read_text(work / "cfeard.log");
+  INFO("cfeard log:\n" << log);
+  REQUIRE(rc == 0);
+  CHECK(hil::read_text(work / "cfeard.rc") == "0\n");
+  CHECK(std::stoi(hil::read_text(work / "stop_ms")) < 1500);
+  CHECK_THAT(log, Catch::Contains("queue full"));
+  CHECK_THAT(log, Catch::Contains("down"));
+  CHECK_THAT(log, Catch::Contains("up again"));
+  // Nothing blocked: scans kept being processed through both faults.
+  const auto poses = hil::read_tum(work / "poses.tum");
+  CHECK(poses.size() >= 15);
+  // Frames flow again after the link came back, with good CRCs.
+  const auto after = hil::decode(hil::read_candump(work / "can-after.log"));
+  CHECK(after.frames >= can::kMessageCount);
+  CHECK(after.stats.bad_crc == 0);
+  CHECK(after.sets.size() >= 1);
+}
