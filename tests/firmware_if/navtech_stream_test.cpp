@@ -295,6 +295,13 @@ TEST_CASE("a full buffer refuses more bytes until messages are taken") {
   CHECK(dec.next().status == StreamDecoder::Status::NeedMore);
   dec.reset();
   CHECK(dec.buffered() == 0);
+
+  StreamDecoder::Limits no_slack;
+  no_slack.max_payload_bytes = 0;
+  no_slack.read_slack = 0;  // raised to 1 so write_area() is never empty after NeedMore
+  StreamDecoder tight(no_slack);
+  CHECK(tight.limits().read_slack == 1);
+  CHECK(tight.write_area().size() == kHeaderSize + 1);
 }
 
 TEST_CASE("decoded views point at the message bytes") {

@@ -6,7 +6,9 @@
 namespace cfear::navtech {
 
 StreamDecoder::StreamDecoder(Limits limits) : limits_(limits) {
-  limits_.read_slack = std::max<std::size_t>(limits_.read_slack, 1);
+  // A length field is 32 bits; bounding both terms keeps the buffer size from overflowing.
+  limits_.max_payload_bytes = std::min<std::size_t>(limits_.max_payload_bytes, 0xFFFFFFFFU);
+  limits_.read_slack = std::clamp<std::size_t>(limits_.read_slack, 1, std::size_t{1} << 30);
   buffer_.resize(kHeaderSize + limits_.max_payload_bytes + limits_.read_slack);
 }
 

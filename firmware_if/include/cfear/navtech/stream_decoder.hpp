@@ -81,7 +81,8 @@ class StreamDecoder {
     }
   };
 
-  // Allocates the one buffer: kHeaderSize + max_payload_bytes + read_slack bytes.
+  // Allocates the one buffer: kHeaderSize + max_payload_bytes + read_slack bytes
+  // (max_payload_bytes is capped at 2^32 - 1, read_slack kept within [1, 2^30]).
   explicit StreamDecoder(Limits limits = Limits::client());
 
   // Copies as much of `bytes` as fits and returns the rest (empty when all was taken).
