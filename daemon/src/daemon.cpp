@@ -103,7 +103,7 @@ struct Daemon::Impl {
         "{} scans={} processed={} dropped={} (incomplete {}, overflow {}, over-budget {}, invalid {}) "
         "latency p50={} p99={} proc={} connects={} can-dropped={}",
         to_string(c.radar_state.load()), c.scans_seen(), c.processed.load(), c.dropped(),
-        c.dropped_incomplete.load(), c.dropped_overflow.load(), c.dropped_over_budget.load(),
+        c.dropped_incomplete.load(), c.overflow(), c.dropped_over_budget.load(),
         c.dropped_invalid.load(), ms(c.latency_p50_ns.load()), ms(c.latency_p99_ns.load()),
         ms(c.last_processing_ns.load()), c.connects.load(), c.can_frames_dropped.load());
   }

@@ -51,7 +51,9 @@ void log_one(spdlog::logger& log, const Event& e, std::uint64_t suppressed) {
     case EventKind::ConfigAccepted: log.info("radar: configuration {}", text); break;
     case EventKind::ConfigRejected: log.error("radar: configuration refused: {} (state fault)", text); break;
     case EventKind::MessageRejected: log.warn("radar: message rejected: {}{}", text, more); break;
-    case EventKind::RingFull: log.warn("rx: ring full, azimuth dropped (odometry behind){}", more); break;
+    case EventKind::RingFull:
+      log.warn("rx: ring full, {} dropped (odometry behind){}", text[0] != '\0' ? text : "azimuth", more);
+      break;
     case EventKind::Fft16Bit: log.warn("radar: 16-bit FFT data is not supported, packet dropped{}", more); break;
     case EventKind::FftOverCapacity:
       log.warn("radar: FFT packet with {} bins over the configured {} bins, dropped{}", e.a, e.b, more);

@@ -55,11 +55,6 @@ class OdometryWorker final : public Worker {
   }
 
   void handle(const AssembledScan& scan) {
-    // Whole rotations the rx thread lost to a full ring never reach the assembler as scans.
-    if (scan.expected > 0 && scan.lost_rotations > 0) {
-      bump(s_.counters.dropped_overflow, scan.lost_rotations);
-      s_.odometry_event(Event::make(EventKind::ScanOverflow, 0, 0, "whole rotations lost to a full receive ring"));
-    }
     if (scan.fate == ScanFate::Incomplete) {
       bump(s_.counters.dropped_incomplete);
       s_.odometry_event(Event::make(EventKind::ScanIncomplete, scan.received, scan.expected));

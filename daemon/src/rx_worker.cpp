@@ -160,6 +160,8 @@ class RxWorker final : public Worker {
     g.rotation_hz = c.rotation_hz();
     geometry_ = g;
     configured_ = true;
+    seen_in_rotation_ = pushed_in_rotation_ = last_index_ = 0;
+    end_rotation_after_ = false;
     bump(s_.counters.configs_accepted);
     push_marker(AzimuthSlot::Kind::Geometry, g);
     char text[120];
@@ -188,9 +190,11 @@ class RxWorker final : public Worker {
       s_.rx_event(Event::make(EventKind::FftOverCapacity, static_cast<std::int64_t>(bins), geometry_.bins));
       return false;
     }
+    track_rotation(fft.azimuth);
     if (!flush_marker()) return drop_azimuth();
     AzimuthSlot* slot = s_.azimuths.write_slot();
     if (slot == nullptr) return drop_azimuth();
+    ++pushed_in_rotation_;
     slot->kind = AzimuthSlot::Kind::Azimuth;
     slot->sweep_counter = fft.sweep_counter;
     slot->encoder_ticks = fft.azimuth;
@@ -201,10 +205,34 @@ class RxWorker final : public Worker {
     std::memcpy(slot->bins, fft.bins.data(), bins);
     s_.azimuths.commit();
     dropped_pending_ = 0;
+    if (end_rotation_after_) end_rotation();
     return true;
   }
 
+  // A rotation of which not one azimuth reached the ring never becomes a scan in the
+  // assembler; it is counted here (as an overflow drop) when it ends: at its last index or
+  // when the index wraps.
+  void track_rotation(std::uint16_t ticks) {
+    const std::uint32_t n = geometry_.azimuths;
+    const auto index = static_cast<std::uint32_t>(
+        ((static_cast<std::uint64_t>(ticks % geometry_.encoder_size) * n + geometry_.encoder_size / 2) /
+         geometry_.encoder_size) % n);
+    if (seen_in_rotation_ > 0 && index + n / 2 < last_index_) end_rotation();
+    ++seen_in_rotation_;
+    last_index_ = index;
+    if (index == n - 1) end_rotation_after_ = true;
+  }
+  void end_rotation() {
+    if (seen_in_rotation_ > 0 && pushed_in_rotation_ == 0) {
+      bump(s_.counters.rotations_lost_rx);
+      s_.rx_event(Event::make(EventKind::RingFull, 0, 0, "a whole rotation"));
+    }
+    seen_in_rotation_ = pushed_in_rotation_ = 0;
+    end_rotation_after_ = false;
+  }
+
   bool drop_azimuth() {
+    if (end_rotation_after_) end_rotation();
     ++dropped_pending_;
     bump(s_.counters.ring_full_azimuths);
     s_.rx_event(Event::make(EventKind::RingFull));
@@ -239,6 +267,8 @@ class RxWorker final : public Worker {
   bool configured_ = false;
   Geometry geometry_;
   std::uint32_t dropped_pending_ = 0;
+  std::uint32_t seen_in_rotation_ = 0, pushed_in_rotation_ = 0, last_index_ = 0;
+  bool end_rotation_after_ = false;
   bool has_pending_marker_ = false;
   AzimuthSlot::Kind pending_marker_ = AzimuthSlot::Kind::Disconnected;
   Geometry pending_geometry_;

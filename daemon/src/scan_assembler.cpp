@@ -43,8 +43,6 @@ void ScanAssembler::finish_scan(std::size_t& emitted, bool force_drop) {
   out.received = b.received;
   out.last_recv_ns = b.last_recv_ns;
   out.reset = b.reset;
-  // More azimuths lost than one rotation holds: whole rotations vanished before this one.
-  if (expected > 0 && b.overflow_losses >= expected) out.lost_rotations = b.overflow_losses / expected;
   if (force_drop || too_few || b.received == 0) {
     out.fate = b.overflow_losses > 0 ? ScanFate::Overflow : ScanFate::Incomplete;
     // A reset that was flagged on a dropped scan still applies to the next one.
@@ -129,7 +127,8 @@ std::size_t ScanAssembler::add(const AzimuthSlot& slot) {
   bool stepped_back = false;  // an older packet than the newest seen: may belong to a finished scan
   if (have_sweep_) {
     const auto delta = static_cast<std::uint16_t>(slot.sweep_counter - last_sweep_);
-    const std::uint32_t window = std::min<std::uint32_t>(2 * n, 16384);
+    // Azimuths the rx thread dropped (full ring) still advanced the radar's counter.
+    const std::uint32_t window = std::min<std::uint32_t>(2 * n + slot.dropped_before, 32767);
     if (delta == 0) {
       ++stats_.duplicates;
       return emitted;

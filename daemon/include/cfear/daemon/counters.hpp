@@ -23,6 +23,7 @@ struct Counters {
   Counter connects{0}, connect_failures{0}, disconnects{0}, silences{0};
   Counter configs_accepted{0}, configs_rejected{0};
   Counter azimuths_received{0}, ring_full_azimuths{0};
+  Counter rotations_lost_rx{0};  // rotations of which no azimuth fitted into the ring (overflow drops)
   Counter messages_rejected{0}, garbage_bytes{0}, resyncs{0};
   Counter fft_before_config{0}, fft_over_capacity{0}, fft_16bit{0};
   // odometry thread: every finished rotation lands in exactly one of these
@@ -39,9 +40,10 @@ struct Counters {
   std::atomic<RadarState> radar_state{RadarState::Connecting};
 
   std::uint64_t dropped() const noexcept {
-    return dropped_incomplete.load() + dropped_overflow.load() + dropped_over_budget.load() +
-           dropped_invalid.load();
+    return dropped_incomplete.load() + overflow() + dropped_over_budget.load() + dropped_invalid.load();
   }
+  // Scans dropped because the pipeline was behind: in the odometry thread or already in rx.
+  std::uint64_t overflow() const noexcept { return dropped_overflow.load() + rotations_lost_rx.load(); }
   std::uint64_t scans_seen() const noexcept { return processed.load() + dropped(); }
 };
 

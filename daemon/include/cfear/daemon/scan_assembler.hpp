@@ -33,7 +33,6 @@ struct AssembledScan {
   std::uint32_t received = 0;
   std::int64_t last_recv_ns = 0;  // monotonic arrival of the newest azimuth in the scan
   bool reset = false;             // radar restarted before this scan: reset the estimator
-  std::uint32_t lost_rotations = 0;  // whole rotations before this one lost to a full rx ring
 };
 
 struct AssemblerStats {
