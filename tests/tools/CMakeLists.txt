@@ -7,3 +7,18 @@ cfear_add_test(test_dataset_readers
   LIBS cfear::datasets PNG::PNG
   LABELS unit)
 target_include_directories(test_dataset_readers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+cfear_add_test(test_eval
+  SOURCES test_kitti_metric.cpp test_eval_trajectories.cpp test_eval_report.cpp
+  LIBS cfear::eval
+  LABELS unit)
+target_include_directories(test_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+cfear_add_test(test_replay
+  SOURCES test_replay.cpp
+  LIBS cfear_cli
+  LABELS integration
+  TIMEOUT 120)
+target_include_directories(test_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_replay PRIVATE CFEAR_CLI_PATH="$<TARGET_FILE:cfear>")
+add_dependencies(test_replay cfear)

@@ -54,7 +54,7 @@ void add_replay_command(CLI::App& app) {
       options->source.path = path;
     };
   };
-  auto* group = cmd->add_option_group("input", "Recorded sequence (exactly one)");
+  auto* group = cmd->add_option_group("input", "Recorded sequence (give one)");
   group->add_option_function<std::string>("--oxford", set_source(DatasetKind::Oxford),
                                           "Oxford Radar RobotCar folder (radar.timestamps + radar/*.png)");
   group->add_option_function<std::string>("--boreas", set_source(DatasetKind::Boreas),
