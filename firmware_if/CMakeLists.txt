@@ -7,6 +7,7 @@ add_library(cfear_firmware_if
   src/navtech/encode.cpp
   src/navtech/stream_decoder.cpp
   src/can/crc8.cpp
+  src/can/frame.cpp
   src/can/messages.cpp
   src/can/packer.cpp
   src/can/consumer.cpp

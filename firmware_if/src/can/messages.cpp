@@ -1,6 +1,5 @@
 #include "cfear/can/messages.hpp"
 
-#include "cfear/can/frame.hpp"
 #include "signal_table.hpp"
 
 namespace cfear::can {
@@ -36,11 +35,6 @@ const char* to_string(State state) noexcept {
     case State::NotAvailable: return "NOT_AVAILABLE";
   }
   return "UNKNOWN";
-}
-
-bool Layout::valid() const noexcept {
-  const std::uint32_t limit = extended ? kMaxExtendedId : kMaxStandardId;
-  return base_id <= limit && limit - base_id >= kMessageCount - 1;
 }
 
 }  // namespace cfear::can
