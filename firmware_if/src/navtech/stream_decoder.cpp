@@ -107,7 +107,9 @@ StreamDecoder::Result StreamDecoder::next() noexcept {
   const std::span<const std::uint8_t> payload{buffer_.data() + begin_ + kHeaderSize,
                                               header.payload_length};
   if (header.version < limits_.min_version || header.version > limits_.max_version) {
-    return reject(DecodeError::BadVersion, header);
+    Result rejected = reject(DecodeError::BadVersion, header);
+    rejected.message.payload = payload;
+    return rejected;
   }
 
   Result r;

@@ -64,7 +64,7 @@ class StreamDecoder {
   struct Result {
     Status status = Status::NeedMore;
     DecodeError error = DecodeError::None;
-    Message message;  // header valid for Message, and for Rejected except after PayloadTooLarge
+    Message message;  // header set for Message and Rejected; payload view set unless PayloadTooLarge
   };
 
   struct Stats {
