@@ -93,6 +93,8 @@ ok "control: $(field Package) $(field Version) $(field Architecture), conffiles,
 # --- 4. dependencies -------------------------------------------------------------------------
 depends=$(field Depends)
 echo "Depends: $depends"
+# Package names in Depends, one per line (versions and alternatives' separators removed).
+names_in_depends() { tr ',|' '\n' <<<"$depends" | sed 's/(.*)//; s/^ *//; s/ *$//' | grep -v '^$'; }
 mkdir -p "$work/x" && dpkg-deb -x "$deb" "$work/x"
 # Each NEEDED library of the packaged binaries -> the package that ships it (independently of
 # dpkg-shlibdeps, which CPack used to write Depends).
@@ -107,13 +109,21 @@ while read -r lib; do
   done
   [ -n "$path" ] || { fail "library $lib not found on this machine"; continue; }
   owner=$(dpkg -S "$path" 2>/dev/null || dpkg -S "$(readlink -f "$path")" 2>/dev/null)
-  pkg=${owner%%:*}
-  pkg=${pkg%%,*}
+  pkgfull=${owner%%: *}   # e.g. libspdlog1.10:amd64
+  pkgfull=${pkgfull%%,*}
+  pkg=${pkgfull%%:*}
   [ -n "$pkg" ] || { fail "no package owns $path"; continue; }
-  if grep -qE "(^|[ ,|])$pkg( |,|$)" <<<"$depends"; then
-    ok "needs $lib -> $pkg, in Depends"
+  # Depends may name the package or a virtual package it Provides (libspdlog1.10 provides
+  # libspdlog1.10-fmt9, the name its shlibs file gives).
+  provides=$(dpkg-query -W -f='${Provides}' "$pkgfull" 2>/dev/null | tr ',' '\n' | sed 's/(.*)//; s/^ *//; s/ *$//')
+  found=""
+  for name in "$pkg" $provides; do
+    names_in_depends | grep -qxF "$name" && { found=$name; break; }
+  done
+  if [ -n "$found" ]; then
+    ok "needs $lib -> $pkg, in Depends${found:+ as $found}"
   else
-    fail "needs $lib (package $pkg) but Depends does not name $pkg"
+    fail "needs $lib (package $pkg) but Depends names neither it nor what it provides ($provides)"
   fi
 done <"$work/needed"
 # Every Depends entry (first alternative) is a real, installed package at a satisfying version.
@@ -123,7 +133,14 @@ for e in "${entries[@]}"; do
   name=${e%% *}
   rel=$(sed -n 's/.*(\([<>=]*\) *\([^)]*\)).*/\1 \2/p' <<<"$e")
   have=$(dpkg-query -W -f='${Version}' "$name" 2>/dev/null || dpkg-query -W -f='${Version}' "$name:$arch" 2>/dev/null)
-  [ -n "$have" ] || { fail "Depends names $name, which is not installed here"; continue; }
+  if [ -z "$have" ]; then
+    # A virtual package: some installed package of this architecture provides it.
+    provider=$(dpkg-query -W -f='${Package}:${Architecture} ${Provides}\n' 2>/dev/null \
+               | grep -E ":($arch|all) (.*, )?$name( |,|$)" | head -n1 | cut -d' ' -f1)
+    [ -n "$provider" ] || { fail "Depends names $name: neither installed nor provided here"; continue; }
+    ok "Depends $e: virtual, provided by $provider"
+    continue
+  fi
   if [ -n "$rel" ]; then
     op=${rel%% *}; ver=${rel#* }
     case "$op" in '>=') dop=ge ;; '<=') dop=le ;; '>>') dop=gt ;; '<<') dop=lt ;; '=') dop=eq ;; *) dop=ge ;; esac
@@ -135,8 +152,9 @@ if ((sanitized == 0)); then
 else
   echo "note: sanitizer build, so Depends also names the sanitizer runtimes"
 fi
-for d in libc6 libstdc++6; do grep -qE "(^|, )$d( |,|$)" <<<"$depends" || fail "Depends lacks $d"; done
-grep -qE '(^|, )passwd( |,|$)' <<<"$depends" || fail "Depends lacks passwd (useradd for postinst)"
+for d in libc6 libstdc++6 libsystemd0 passwd; do
+  names_in_depends | grep -qxF "$d" || fail "Depends lacks $d"
+done
 
 # --- 5. install into a scratch root ----------------------------------------------------------
 if [ "$(id -u)" -ne 0 ]; then
