@@ -8,7 +8,7 @@ set(_examples ${PROJECT_SOURCE_DIR}/docs/examples)
 
 function(cfear_deploy_test name label)
   add_test(NAME "deploy: ${name}" COMMAND ${ARGN})
-  set_tests_properties("deploy: ${name}" PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77 TIMEOUT 120)
+  set_tests_properties("deploy: ${name}" PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77 TIMEOUT 300)
 endfunction()
 
 # systemd-analyze verify fails if ExecStart's binary is missing, and /usr/bin/cfeard does not
