@@ -55,6 +55,17 @@ else()
   cfear_deploy_test("debian package" integration sh ${_d}/skip.sh "targets cfeard and cfear are not both defined in this tree yet")
 endif()
 
+# The unit's SystemCallFilter= and RestrictAddressFamilies= against what cfeard really does
+# (strace while it processes `cfear serve --sim` on loopback). Native builds only: strace of an
+# emulated process would trace qemu.
+if(TARGET cfeard AND TARGET cfear AND TARGET cfear::serve AND TARGET cfear::sim AND NOT CMAKE_CROSSCOMPILING)
+  cfear_deploy_test("unit filters permit cfeard syscalls" integration bash ${_d}/check-syscall-filter.sh
+                    ${_unit} $<TARGET_FILE:cfeard> $<TARGET_FILE:cfear> ${CMAKE_CURRENT_BINARY_DIR}/syscalls)
+else()
+  cfear_deploy_test("unit filters permit cfeard syscalls" integration sh ${_d}/skip.sh
+                    "needs cfeard, cfear with serve + sim, and a native build")
+endif()
+
 # The aarch64 toolchain file, checked on every run where the cross toolchain is installed
 # (skipped otherwise): a small probe project finds and links every library cfeard uses from the
 # arm64 directories and runs under qemu-aarch64-static. The full cross build is scripts/cross-build.
