@@ -45,3 +45,5 @@ cfear_warnings(cfear_daemon)
 add_executable(cfeard src/main.cpp)
 target_link_libraries(cfeard PRIVATE cfear_daemon spdlog::spdlog)
 cfear_warnings(cfeard)
+
+add_subdirectory(bench)

@@ -18,13 +18,10 @@ namespace cfear::daemon {
 
 Shared::Shared(const DaemonConfig& c)
     : config(c),
-      arena(static_cast<std::size_t>(c.capacity.ring_scans) * c.capacity.max_azimuths * c.capacity.max_bins),
+      // The ring has one slot more than its capacity (one is always empty), each with its own bins.
+      arena((static_cast<std::size_t>(c.capacity.ring_scans) * c.capacity.max_azimuths + 1) * c.capacity.max_bins),
       azimuths(static_cast<std::size_t>(c.capacity.ring_scans) * c.capacity.max_azimuths,
-               [this, &c](AzimuthSlot& slot, std::size_t i) {
-                 // One slot more than the capacity (the ring keeps one empty): wrap onto the arena.
-                 const std::size_t slots = static_cast<std::size_t>(c.capacity.ring_scans) * c.capacity.max_azimuths;
-                 slot.bins = arena.data() + (i % slots) * c.capacity.max_bins;
-               }),
+               [this, &c](AzimuthSlot& slot, std::size_t i) { slot.bins = arena.data() + i * c.capacity.max_bins; }),
       results(16),
       rx_events(256),
       odometry_events(256) {}

@@ -2,6 +2,7 @@
 // log -> CAN consumer decoder, compared with the estimator run offline on the same scans.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -121,15 +122,19 @@ TEST_CASE("server closing mid-scan and coming back: partial scan dropped, stream
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   auto seen = [&] { return daemon.load()->counters().scans_seen(); };
   FakeRadar radar([&](RadarSession& r) {
-    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
     wait_for([&] { return daemon.load() != nullptr; }, 5000);
     if (r.index() == 0) {
+      if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
       stream(r, w, 0, 2, seen, 0);
       r.send_scan(w.scan(2), 0, 150);  // then the radar goes away mid-rotation
       return;
     }
+    // The radar comes back with another range setting (still within the capacity).
     r.sweep = 2000;
-    stream(r, w, 3, 6, seen, seen());
+    SyntheticWorld w2 = w;
+    w2.bins = 450;
+    if (!r.send_configuration(FakeRadar::configuration(w2)) || !r.wait_start()) return;
+    stream(r, w2, 3, 6, seen, seen());
     r.linger();
   });
   RunningDaemon d(parse_config(test_config_text(radar.port(), log)));
@@ -142,6 +147,56 @@ TEST_CASE("server closing mid-scan and coming back: partial scan dropped, stream
   CHECK(c.dropped_incomplete.load() == 1);  // rotation 2, cut at 150 of 400 azimuths
   CHECK(c.processed.load() == 5);
   CHECK(c.scans_seen() == 6);
+  CHECK(c.configs_accepted.load() == 2);  // the changed geometry was accepted
+  std::remove(log.c_str());
+}
+
+TEST_CASE("guards that drop scans: over budget and invalid input are counted, not published") {
+  const SyntheticWorld w;
+  const std::string log = temp_path("guards.log");
+  std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
+  FakeRadar radar([&](RadarSession& r) {
+    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
+    wait_for([&] { return daemon.load() != nullptr; }, 5000);
+    auto seen = [&] { return daemon.load()->counters().scans_seen(); };
+    stream(r, w, 0, 3, seen, 0);
+    SyntheticScan bad = w.scan(3);
+    std::reverse(bad.stamp_ns.begin(), bad.stamp_ns.end());  // time running backwards in a scan
+    r.send_scan(bad);
+    r.wait_alive([&] { return seen() >= 4; }, 30000);
+    r.linger();
+  });
+  RunningDaemon d(parse_config(test_config_text(radar.port(), log)));
+  daemon.store(&*d);
+  REQUIRE(wait_for([&] { return d.counters().scans_seen() >= 4; }, 60000));
+  d.stop();
+  const auto& c = d.counters();
+  CHECK(c.dropped_invalid.load() == 1);
+  CHECK(c.processed.load() == 3);
+
+  // Same stream, budget 0.1 ms: every valid scan is over budget.
+  std::atomic<cfear::daemon::Daemon*> daemon2{nullptr};
+  FakeRadar radar2([&](RadarSession& r) {
+    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
+    wait_for([&] { return daemon2.load() != nullptr; }, 5000);
+    stream(r, w, 0, 3, [&] { return daemon2.load()->counters().scans_seen(); }, 0);
+    r.linger();
+  });
+  auto tight = parse_config(test_config_text(radar2.port(), log));
+  tight.budget.budget_ms = 0.1;
+  std::remove(log.c_str());
+  RunningDaemon d2(tight);
+  daemon2.store(&*d2);
+  REQUIRE(wait_for([&] { return d2.counters().scans_seen() >= 3; }, 60000));
+  const auto status_sets = d2.counters().status_sets.load();
+  REQUIRE(wait_for([&] { return d2.counters().status_sets.load() > status_sets; }, 5000));  // one more status set
+  d2.stop();
+  CHECK(d2.counters().dropped_over_budget.load() == 3);
+  CHECK(d2.counters().processed.load() == 0);
+  const DecodedLog decoded = decode_candump(log);
+  CHECK(pose_sets(decoded).empty());  // nothing stale was published
+  REQUIRE_FALSE(decoded.sets.empty());
+  CHECK(decoded.sets.back().over_budget_scans == 3);  // but the status set says why
   std::remove(log.c_str());
 }
 
