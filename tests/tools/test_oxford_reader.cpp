@@ -194,3 +194,29 @@ TEST_CASE("boreas reader switches range resolution by date and applies the range
     CHECK_THROWS_WITH(datasets::open_boreas(tmp.path()), Contains("notes.png") && Contains("not an integer"));
   }
 }
+
+TEST_CASE("oxford reader applies the simulator's sequence.txt unless options say otherwise") {
+  test::TempDir tmp;
+  test::write_oxford_folder(tmp.path(), three_scans());
+  test::write_text(tmp / "sequence.txt", "world urban\nsensor cir204\nclockwise 0\nrange_resolution_m 0.0596\nbins 60\n");
+  auto source = datasets::open_oxford(tmp.path());
+  CHECK_FALSE(source->sensor().clockwise);
+  CHECK(source->sensor().range_resolution_m == 0.0596);
+  CHECK_THAT(source->sensor().model, Contains("CIR204"));
+  datasets::OwnedScan scan;
+  REQUIRE(source->next(scan));
+  CHECK(scan.range_resolution_m == 0.0596);
+
+  datasets::OxfordOptions options;
+  options.clockwise = true;
+  options.range_resolution_m = 0.05;
+  auto overridden = datasets::open_oxford(tmp.path(), options);
+  CHECK(overridden->sensor().clockwise);
+  CHECK(overridden->sensor().range_resolution_m == 0.05);
+
+  SECTION("a sequence.txt whose bin count disagrees with the PNGs") {
+    test::write_text(tmp / "sequence.txt", "bins 3768\n");
+    auto mismatched = datasets::open_oxford(tmp.path());
+    CHECK_THROWS_WITH(mismatched->next(scan), Contains("wrong width 71"));
+  }
+}

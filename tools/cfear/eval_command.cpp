@@ -78,7 +78,7 @@ void run(const EvalArgs& a) {
     if (!out) throw eval::EvalError(a.json + ": cannot write");
   }
   if (!a.plot_dir.empty()) {
-    for (const auto& file : eval::write_plots(report, a.plot_dir)) std::cerr << "eval: wrote " << file << '\n';
+    for (const auto& file : eval::write_plots(report, a.plot_dir)) std::cerr << "eval: wrote " << file.string() << '\n';
   }
 }
 

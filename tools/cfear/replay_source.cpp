@@ -9,8 +9,8 @@ std::unique_ptr<datasets::RadarSource> open_source(const SourceOptions& o) {
     case DatasetKind::Oxford: {
       OxfordOptions options;
       options.bins = o.bins.value_or(options.bins);
-      options.range_resolution_m = o.range_resolution_m.value_or(options.range_resolution_m);
-      options.range_offset_m = o.range_offset_m.value_or(options.range_offset_m);
+      options.range_resolution_m = o.range_resolution_m;
+      options.range_offset_m = o.range_offset_m;
       return open_oxford(o.path, options);
     }
     case DatasetKind::Boreas: {

@@ -17,6 +17,25 @@ std::filesystem::path find_first(std::initializer_list<std::filesystem::path> ca
   return {};
 }
 
+// The simulator's sequence.txt, when present: applies what it says about the sensor.
+void apply_sequence_info(const std::filesystem::path& dir, SensorInfo& sensor) {
+  const auto file = find_first({dir / "sequence.txt", dir.parent_path() / "sequence.txt"}, false);
+  if (file.empty()) return;
+  for_each_line(file, [&](std::string_view line, std::size_t number) {
+    const auto tokens = split_tokens(line, " \t");
+    if (tokens.size() != 2) return;
+    const std::string where = file.string() + ":" + std::to_string(number);
+    if (tokens[0] == "clockwise") sensor.clockwise = tokens[1] == "1" || tokens[1] == "true";
+    if (tokens[0] == "range_resolution_m") sensor.range_resolution_m = parse_double(tokens[1], where);
+    if (tokens[0] == "sensor") sensor.model = tokens[1] == "cir204" ? "CIR204 (simulated)" : "CTS350-X (simulated)";
+    if (tokens[0] == "bins") {
+      const auto bins = parse_integer(tokens[1]);
+      if (!bins || *bins <= 0 || *bins > 65535) throw SourceError(where + ": bad bin count");
+      sensor.bins = static_cast<std::uint32_t>(*bins);
+    }
+  });
+}
+
 }  // namespace
 
 std::unique_ptr<RadarSource> open_oxford(const std::filesystem::path& dir, const OxfordOptions& options) {
@@ -51,10 +70,15 @@ std::unique_ptr<RadarSource> open_oxford(const std::filesystem::path& dir, const
 
   SensorInfo sensor;
   sensor.model = "CTS350-X";
-  sensor.bins = options.bins;
-  sensor.range_resolution_m = options.range_resolution_m;
-  sensor.range_offset_m = options.range_offset_m;
-  sensor.clockwise = options.clockwise;
+  sensor.bins = 0;
+  sensor.range_resolution_m = 0.0438;
+  sensor.range_offset_m = 0.0;
+  sensor.clockwise = true;
+  apply_sequence_info(dir, sensor);
+  if (options.bins != 0) sensor.bins = options.bins;
+  sensor.range_resolution_m = options.range_resolution_m.value_or(sensor.range_resolution_m);
+  sensor.range_offset_m = options.range_offset_m.value_or(sensor.range_offset_m);
+  sensor.clockwise = options.clockwise.value_or(sensor.clockwise);
   return std::make_unique<NavtechPngSource>(std::move(frames), sensor);
 }
 

@@ -39,12 +39,24 @@ Interval bounds(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::
   return {r.lo - margin, r.hi + margin};
 }
 
-void legend(SvgDocument& svg, double x, double y, const std::vector<std::pair<std::string, std::string>>& entries) {
-  svg.rect(x - 8, y - 14, 230, 20.0 * static_cast<double>(entries.size()) + 8, "white", "#999");
+struct LegendEntry {
+  std::string label;
+  std::string colour;
+  bool marker = false;  // a dot instead of a line
+};
+
+void legend(SvgDocument& svg, double x, double y, const std::vector<LegendEntry>& entries) {
+  std::size_t longest = 0;
+  for (const auto& e : entries) longest = std::max(longest, e.label.size());
+  const double width = 50.0 + 7.0 * static_cast<double>(longest);
+  svg.rect(x - 8, y - 14, width, 20.0 * static_cast<double>(entries.size()) + 6, "white", "#999");
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const double row = y + 20.0 * static_cast<double>(i);
-    svg.line(x, row - 4, x + 26, row - 4, entries[i].second, 3.0);
-    svg.text(x + 34, row, entries[i].first, 12);
+    if (entries[i].marker)
+      svg.circle(x + 13, row - 4, 5, entries[i].colour, "#222");
+    else
+      svg.line(x, row - 4, x + 26, row - 4, entries[i].colour, 3.0);
+    svg.text(x + 34, row, entries[i].label, 12);
   }
 }
 
@@ -79,9 +91,7 @@ std::string trajectory_svg(const SequenceResult& s) {
     subtitle += printf_string(", KITTI %.2f %% / %.2f deg/100m", s.kitti.translation_pct, s.kitti.rotation_deg_per_100m);
   svg.text(90, 48, subtitle, 13, Anchor::Start, "#444");
   legend(svg, panel.left() + 14, panel.top() + 22,
-         {{"ground truth", "#222222"}, {"estimate (aligned at start)", kColours[0]}});
-  svg.circle(panel.left() + 19, panel.top() + 58, 5, "#2ca02c", "#222");
-  svg.text(panel.left() + 48, panel.top() + 62, "start", 12);
+         {{"ground truth", "#222222"}, {"estimate (aligned at start)", kColours[0]}, {"start", "#2ca02c", true}});
   return svg.str();
 }
 
@@ -110,11 +120,11 @@ std::string segment_error_svg(const EvalReport& report) {
       t_max = std::max(t_max, p.summary.translation_pct);
       r_max = std::max(r_max, p.summary.rotation_deg_per_100m);
     }
-  SvgDocument svg(1100, 520);
+  SvgDocument svg(1100, 530 + 20.0 * static_cast<double>(series.size()));  // legend below the panels
   svg.text(80, 30, "KITTI error vs segment length", 17, Anchor::Start, "#222", 0.0, true);
   const Interval lengths{50, 850};
-  const PlotPanel trans(90, 60, 420, 380, lengths, nice_interval({0, std::max(t_max * 1.1, 1e-3)}));
-  const PlotPanel rot(640, 60, 420, 380, lengths, nice_interval({0, std::max(r_max * 1.1, 1e-3)}));
+  const PlotPanel trans(90, 70, 420, 370, lengths, nice_interval({0, std::max(t_max * 1.1, 1e-3)}));
+  const PlotPanel rot(640, 70, 420, 370, lengths, nice_interval({0, std::max(r_max * 1.1, 1e-3)}));
   trans.draw_frame(svg, "segment length [m]", "translation error [%]");
   rot.draw_frame(svg, "segment length [m]", "rotation error [deg/100 m]");
   for (const auto& s : series) {
@@ -130,9 +140,13 @@ std::string segment_error_svg(const EvalReport& report) {
       svg.circle(rp[k].x(), rp[k].y(), 3.5, s.colour);
     }
   }
-  std::vector<std::pair<std::string, std::string>> entries;
-  for (const auto& s : series) entries.emplace_back(s.name, s.colour);
-  legend(svg, trans.left() + trans.width() - 230, trans.top() + 22, entries);
+  std::vector<LegendEntry> entries;
+  for (const auto& s : series) entries.push_back({s.name, s.colour});
+  legend(svg, trans.left() + 8, 515, entries);
+  svg.text(80, 50,
+           printf_string("pooled over %zu segments: %.3f %% / %.3f deg/100 m (step %zu frames)", report.pooled.segments,
+                         report.pooled.translation_pct, report.pooled.rotation_deg_per_100m, report.step),
+           13, Anchor::Start, "#444");
   return svg.str();
 }
 

@@ -14,12 +14,14 @@ namespace cfear::datasets {
 
 // Oxford Radar RobotCar (CTS350-X). `dir` is the sequence folder (radar.timestamps + radar/)
 // or the radar/ folder itself (radar.timestamps beside it or inside it).
+// A folder written by `cfear sim` also holds sequence.txt ("key value" lines); its sensor,
+// clockwise, range_resolution_m and bins replace the Oxford defaults. Options set here win over both.
 struct OxfordOptions {
-  std::uint32_t bins = 0;               // expected bins per azimuth; 0 = from the first PNG
-  double range_resolution_m = 0.0438;
-  double range_offset_m = 0.0;
-  bool clockwise = true;                // the sensor is mounted upside down
-  bool skip_invalid = true;             // drop scans flagged 0 in radar.timestamps
+  std::uint32_t bins = 0;                    // expected bins per azimuth; 0 = from the first PNG
+  std::optional<double> range_resolution_m;  // default 0.0438
+  std::optional<double> range_offset_m;      // default 0
+  std::optional<bool> clockwise;             // default true: Oxford's sensor is mounted upside down
+  bool skip_invalid = true;                  // drop scans flagged 0 in radar.timestamps
 };
 std::unique_ptr<RadarSource> open_oxford(const std::filesystem::path& dir, const OxfordOptions& options = {});
 
