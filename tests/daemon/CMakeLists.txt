@@ -6,10 +6,10 @@ cfear_add_test(daemon_config_test SOURCES config_test.cpp LIBS cfear_daemon_conf
 cfear_add_test(daemon_scan_assembler_test SOURCES scan_assembler_test.cpp LIBS cfear_scan_assembler LABELS unit)
 cfear_add_test(daemon_e2e_test SOURCES daemon_e2e_test.cpp
                LIBS cfear_daemon cfear::firmware_if cfear::core Threads::Threads
-               LABELS integration concurrency TIMEOUT 300)
+               LABELS concurrency TIMEOUT 300)
 cfear_add_test(daemon_supervision_test SOURCES daemon_supervision_test.cpp
                LIBS cfear_daemon cfear::firmware_if cfear::core Threads::Threads
-               LABELS integration concurrency TIMEOUT 300)
+               LABELS concurrency TIMEOUT 300)
 cfear_add_test(cfeard_process_test SOURCES cfeard_process_test.cpp
                LIBS cfear::firmware_if cfear_can_drivers cfear_daemon Threads::Threads
                LABELS integration TIMEOUT 120)

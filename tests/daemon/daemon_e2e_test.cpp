@@ -81,8 +81,8 @@ TEST_CASE("end to end: the candump output decodes to the offline estimator's pos
   const std::string poses = temp_path("e2e.tum");
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   FakeRadar radar([&](RadarSession& r) {
-    REQUIRE(r.send_configuration(FakeRadar::configuration(w)));
-    REQUIRE(r.wait_start());
+    // No Catch assertions on this thread (Catch is not thread-safe): failures show as missing scans.
+    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
     wait_for([&] { return daemon.load() != nullptr; }, 5000);
     stream(r, w, 0, kScans, [&] { return daemon.load()->counters().scans_seen(); }, 0);
     r.linger();
