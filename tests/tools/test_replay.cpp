@@ -9,6 +9,7 @@
 
 #include "cfear/eval/pose_io.hpp"
 #include "replay.hpp"
+#include "support/shared_data.hpp"
 #include "synthetic_oxford.hpp"
 #include "temp_dir.hpp"
 
@@ -197,4 +198,26 @@ TEST_CASE("cfear replay then cfear eval: poses, JSON and plots from the command 
   CHECK(run_cli("eval --gt " + (tmp / "seq" / "gt_tum.txt").string() + " --est " +
                     (tmp / "out" / "poses_kitti.txt").string() + " --est-times " + (tmp / "out" / "times.txt").string(),
                 tmp, err) == 0);
+}
+
+TEST_CASE("replay reads the real MulRan ray scan with the CIR204 preset") {
+  const auto file = test::require_shared_data("mulran-cir204-scan-1564718976161407002.csv");
+  test::TempDir tmp;
+  cli::ReplayOptions options;
+  options.source.kind = cli::DatasetKind::MulranRay;
+  options.source.path = file;
+  options.out_dir = tmp / "out";
+  options.progress = false;
+  const auto source = cli::open_source(options.source);
+  const Config config = cli::make_config(options, source->sensor());
+  CHECK(config.filter.z_min == 70.0);  // the published MulRan setting
+  CHECK(config.capacity.max_bins >= 3360);
+  CHECK_FALSE(config.sensor.clockwise);
+  std::ostringstream log;
+  const auto summary = cli::run_replay(options, log);
+  CHECK(summary.scans == 1);
+  CHECK(summary.initialising == 1);
+  const auto csv = lines_of(tmp / "out" / cli::kScanCsv);
+  REQUIRE(csv.size() == 2);
+  CHECK_THAT(csv[1], Contains("1564718976161407002"));
 }
