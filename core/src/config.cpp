@@ -95,6 +95,8 @@ constexpr std::array kEntries{
     entry<&C::filter, &FilterParams::max_range_m>("filter.max_range_m", "m", "farthest bin centre kept"),
     entry<&C::motion, &MotionParams::compensate>("motion.compensate", "",
                                                  "de-skew points with the per-azimuth timestamps"),
+    entry<&C::motion, &MotionParams::refine_passes>("motion.refine_passes", "",
+                                                    "extra de-skew + registration passes when the velocity changed"),
     entry<&C::surface, &SurfaceParams::resolution_m>("surface.resolution_m", "m",
                                                      "r: neighbourhood radius (grid leaf r/f)"),
     entry<&C::surface, &SurfaceParams::downsample_factor>("surface.downsample_factor", "",
@@ -134,6 +136,8 @@ constexpr std::array kEntries{
         "registration.min_correspondences", "", "fewer: registration failed"),
     entry<&C::registration, &RegistrationParams::degenerate_eigenvalue>(
         "registration.degenerate_eigenvalue", "", "smaller information eigenvalue: status degraded"),
+    entry<&C::registration, &RegistrationParams::initial_search>(
+        "registration.initial_search", "", "search initial offsets while the velocity is unknown"),
     entry<&C::keyframes, &KeyframeParams::window>("keyframes.window", "", "s: keyframes registered against"),
     entry<&C::keyframes, &KeyframeParams::translation_m>("keyframes.translation_m", "m",
                                                          "new keyframe after this translation"),
@@ -360,6 +364,7 @@ std::optional<std::string> validate(const Config& config) {
       uint_in("registration.min_correspondences", r.min_correspondences, 3, 1U << 24),
       double_in("registration.degenerate_eigenvalue", r.degenerate_eigenvalue, 0.0, 1.0e12, false),
       uint_in("keyframes.window", k.window, 1, 64),
+      uint_in("motion.refine_passes", config.motion.refine_passes, 0, 10),
       double_in("keyframes.translation_m", k.translation_m, 0.0, 1.0e4, false),
       double_in("keyframes.rotation_deg", k.rotation_deg, 0.0, 360.0, false),
   };

@@ -23,6 +23,13 @@ const Config& checked(const Config& config) {
   return config;
 }
 
+// Would de-skewing with `b` instead of `a` move points noticeably over half a sweep?
+bool skew_differs(const Velocity2& a, const Velocity2& b, double half_sweep_s) noexcept {
+  const double dt = std::hypot(a.vx - b.vx, a.vy - b.vy) * half_sweep_s;
+  const double dyaw = std::abs(a.yaw_rate - b.yaw_rate) * half_sweep_s;
+  return dt > 0.01 || dyaw * 50.0 > 0.01;  // 1 cm, or 1 cm at 50 m range
+}
+
 }  // namespace
 
 struct Odometry::Impl {
@@ -31,6 +38,7 @@ struct Odometry::Impl {
         clock(clk),
         filter(c.capacity.max_bins),
         polar(c.capacity.max_points),
+        first_polar(c.capacity.max_points),
         points(c.capacity.max_points),
         extractor(c.capacity.max_points, c.capacity.max_surface_points),
         surface(c.capacity.max_surface_points),
@@ -39,13 +47,17 @@ struct Odometry::Impl {
 
   std::int64_t now() const noexcept { return clock != nullptr ? clock->now_ns() : 0; }
   const Result& process(const PolarScanView& scan) noexcept;
-  void predict_only(Status status, InputError error, double dt) noexcept;
+  void reject(InputError error) noexcept;
   bool keyframe_due() const noexcept;
+  // De-skew `n` polar points with `v` and extract surface points; returns their count.
+  std::uint32_t surface_points(std::span<const PolarPoint> in, const Velocity2& v, std::int64_t stamp) noexcept;
+  void rebuild_first_keyframe(const Velocity2& v) noexcept;
 
   Config config;
   const StageClock* clock;
   KStrongestFilter filter;
   std::vector<PolarPoint> polar;
+  std::vector<PolarPoint> first_polar;  // the first keyframe's points, kept until its velocity is known
   std::vector<Point2> points;
   SurfacePointExtractor extractor;
   std::vector<SurfacePoint> surface;
@@ -53,16 +65,22 @@ struct Odometry::Impl {
   Registration registration;
   Result result;
 
-  SE2 pose;              // of the last processed scan
-  Velocity2 velocity;    // body frame, constant-velocity model
+  SE2 pose;                    // of the last processed scan
+  Velocity2 velocity;          // body frame, constant-velocity model
+  bool velocity_known = false;
   bool have_previous = false;
   std::int64_t previous_stamp = 0;
+  std::uint32_t first_count = 0;
+  std::int64_t first_stamp = 0;
+  bool first_provisional = false;  // first keyframe de-skewed without a velocity
+  std::int64_t stage_comp_ns = 0;
+  std::int64_t stage_surface_ns = 0;
 };
 
-void Odometry::Impl::predict_only(Status status, InputError error, double dt) noexcept {
-  result.status = status;
+void Odometry::Impl::reject(InputError error) noexcept {
+  // The scan is unusable: report the last pose unchanged; the state is not touched.
+  result.status = Status::InvalidInput;
   result.input_error = error;
-  if (dt > 0.0) pose = pose * se2_exp(velocity, dt);
   result.pose = pose.pose();
   result.velocity = velocity;
 }
@@ -74,63 +92,102 @@ bool Odometry::Impl::keyframe_due() const noexcept {
          std::abs(delta.yaw) >= config.keyframes.rotation_deg * std::numbers::pi / 180.0;
 }
 
+std::uint32_t Odometry::Impl::surface_points(std::span<const PolarPoint> in, const Velocity2& v,
+                                              std::int64_t stamp) noexcept {
+  const std::int64_t t0 = now();
+  compensate_motion(in, v, stamp, config.sensor.clockwise, config.motion.compensate, {points.data(), in.size()});
+  const std::int64_t t1 = now();
+  const auto m = extractor.run({points.data(), in.size()}, config.surface, config.filter.z_min, surface);
+  stage_comp_ns += t1 - t0;
+  stage_surface_ns += now() - t1;
+  return m;
+}
+
+void Odometry::Impl::rebuild_first_keyframe(const Velocity2& v) noexcept {
+  const SE2 kf_pose = keyframes.latest_pose();
+  const std::uint32_t m = surface_points({first_polar.data(), first_count}, v, first_stamp);
+  keyframes.clear();
+  keyframes.add(kf_pose, {surface.data(), m});
+  first_provisional = false;
+}
+
 const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
   const std::int64_t t_start = now();
   result = Result{};
+  stage_comp_ns = 0;
+  stage_surface_ns = 0;
   const InputError error = check_scan(scan, config.capacity);
+  result.stamp_ns = previous_stamp;
   if (error != InputError::None) {
-    // No usable time either: report the last pose unchanged.
-    result.stamp_ns = previous_stamp;
-    predict_only(Status::InvalidInput, error, 0.0);
+    reject(error);
     result.timings.total_ns = now() - t_start;
     return result;
   }
   const std::int64_t stamp = reference_time_ns(scan);
-  result.stamp_ns = stamp;
   if (have_previous && stamp <= previous_stamp) {
-    predict_only(Status::InvalidInput, InputError::NonMonotonicTime, 0.0);
+    reject(InputError::NonMonotonicTime);
     result.timings.total_ns = now() - t_start;
     return result;
   }
+  result.stamp_ns = stamp;
   const double dt = have_previous ? static_cast<double>(stamp - previous_stamp) * 1e-9 : 0.0;
+  const double half_sweep = 0.5e-9 * static_cast<double>(scan.stamp_ns[scan.azimuth_count - 1] - scan.stamp_ns[0]);
 
   // 1. k strongest returns per azimuth.
   const std::uint32_t n = filter.run(scan, config.filter, polar);
   const std::int64_t t_filter = now();
   result.point_count = n;
+  const std::span<const PolarPoint> filtered(polar.data(), n);
 
-  // 2. De-skew to the reference time with the current velocity estimate.
-  compensate_motion({polar.data(), n}, velocity, stamp, config.sensor.clockwise, config.motion.compensate,
-                    {points.data(), n});
-  const std::int64_t t_comp = now();
-
-  // 3. Oriented surface points.
-  const std::uint32_t m = extractor.run({points.data(), n}, config.surface, config.filter.z_min, surface);
-  const std::int64_t t_surface = now();
+  // 2 + 3. De-skew with the current velocity estimate, then oriented surface points.
+  Velocity2 deskew = velocity;
+  std::uint32_t m = surface_points(filtered, deskew, stamp);
   result.surface_point_count = m;
-  const std::span<const SurfacePoint> source(surface.data(), m);
+  const std::int64_t t_surface = now();
 
   const SE2 previous_pose = pose;
-  const SE2 guess = pose * se2_exp(velocity, dt);
-  std::int64_t t_reg = t_surface;
+  SE2 guess = pose * se2_exp(velocity, dt);
+  const RegistrationParams& rp = config.registration;
   if (keyframes.empty()) {
     // First scan (or first after reset): it becomes the first keyframe if it can.
     pose = guess;
-    if (m >= config.registration.min_correspondences) {
-      keyframes.add(pose, source);
+    if (m >= rp.min_correspondences) {
+      keyframes.add(pose, {surface.data(), m});
       result.new_keyframe = true;
       result.status = Status::Initialising;
+      // Its skew is unknown until the next scan gives a velocity: keep its points.
+      std::copy(polar.begin(), polar.begin() + n, first_polar.begin());
+      first_count = n;
+      first_stamp = stamp;
+      first_provisional = config.motion.compensate;
     } else {
       result.status = Status::PredictionOnly;
     }
-  } else if (m < config.registration.min_correspondences) {
+  } else if (m < rp.min_correspondences) {
     pose = guess;
     result.status = Status::PredictionOnly;
   } else {
-    // 4. Registration against the keyframe window.
-    registration.set_target(keyframes, config.registration);
-    const RegistrationOutcome out = registration.align(source, guess, config.registration);
-    t_reg = now();
+    // 4. Registration against the keyframe window; repeated with a better de-skew when the
+    // registered motion says the velocity used for it was off.
+    RegistrationOutcome out;
+    if (!velocity_known && rp.initial_search) {
+      registration.set_target(keyframes, rp);
+      guess = registration.search_initial({surface.data(), m}, guess, rp);
+    }
+    for (std::uint32_t pass = 0;; ++pass) {
+      registration.set_target(keyframes, rp);
+      out = registration.align({surface.data(), m}, guess, rp);
+      if (!out.converged || !(dt > 0.0) || pass >= config.motion.refine_passes || !config.motion.compensate) break;
+      const Velocity2 measured = se2_log(previous_pose.inverse() * out.pose, dt);
+      const bool redo_keyframe = first_provisional && keyframes.size() == 1;
+      if (!redo_keyframe && !skew_differs(measured, deskew, half_sweep)) break;
+      if (redo_keyframe) rebuild_first_keyframe(measured);
+      deskew = measured;
+      guess = out.pose;
+      m = surface_points(filtered, deskew, stamp);
+      result.surface_point_count = m;
+      if (m < rp.min_correspondences) break;
+    }
     result.quality.correspondences = out.correspondences;
     result.quality.iterations = out.iterations;
     result.quality.outer_passes = out.outer_passes;
@@ -139,32 +196,35 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
       result.status = Status::PredictionOnly;
     } else {
       pose = out.pose;
-      if (dt > 0.0) velocity = se2_log(previous_pose.inverse() * pose, dt);
+      if (dt > 0.0) {
+        velocity = se2_log(previous_pose.inverse() * pose, dt);
+        velocity_known = true;
+      }
       result.quality.min_information_eigenvalue = out.min_information_eigenvalue;
       result.quality.final_cost = out.cost;
       for (int r = 0; r < 3; ++r) {
         for (int c = 0; c < 3; ++c) result.covariance[static_cast<std::size_t>(3 * r + c)] = out.covariance(r, c);
       }
-      result.status = out.min_information_eigenvalue < config.registration.degenerate_eigenvalue
-                          ? Status::Degraded
-                          : Status::Ok;
+      result.status = out.min_information_eigenvalue < rp.degenerate_eigenvalue ? Status::Degraded : Status::Ok;
       // 5. Keyframe update.
       if (keyframe_due()) {
-        keyframes.add(pose, source);
+        keyframes.add(pose, {surface.data(), m});
         result.new_keyframe = true;
+        first_provisional = false;
       }
     }
   }
+  const std::int64_t t_end = now();
   have_previous = true;
   previous_stamp = stamp;
   result.pose = pose.pose();
   result.velocity = velocity;
   if (clock != nullptr) {
     result.timings.filter_ns = t_filter - t_start;
-    result.timings.compensation_ns = t_comp - t_filter;
-    result.timings.surface_ns = t_surface - t_comp;
-    result.timings.registration_ns = t_reg - t_surface;
-    result.timings.total_ns = now() - t_start;
+    result.timings.compensation_ns = stage_comp_ns;
+    result.timings.surface_ns = stage_surface_ns;
+    result.timings.registration_ns = (t_end - t_surface) - (stage_comp_ns + stage_surface_ns - (t_surface - t_filter));
+    result.timings.total_ns = t_end - t_start;
   }
   return result;
 }
@@ -178,7 +238,9 @@ const Result& Odometry::process(const PolarScanView& scan) noexcept { return imp
 void Odometry::reset() noexcept {
   impl_->keyframes.clear();
   impl_->velocity = {};
+  impl_->velocity_known = false;
   impl_->have_previous = false;
+  impl_->first_provisional = false;
 }
 
 const Config& Odometry::config() const noexcept { return impl_->config; }

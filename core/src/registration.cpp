@@ -84,6 +84,27 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
   return correspondence_count_;
 }
 
+SE2 Registration::search_initial(std::span<const SurfacePoint> source, const SE2& guess,
+                                const RegistrationParams& params) noexcept {
+  constexpr double kOffsets[] = {0.0, 2.5, -2.5, 5.0, -5.0, 7.5, 10.0};
+  constexpr double kYaws[] = {0.0, 5.0, -5.0, 10.0, -10.0};
+  SE2 best = guess;
+  double best_support = -1.0;
+  for (const double dx : kOffsets) {
+    for (const double dyaw : kYaws) {
+      const SE2 candidate = guess * SE2{dx, 0.0, dyaw * std::numbers::pi / 180.0};
+      associate(source, candidate, params.association_radius_m, params);
+      double support = 0.0;
+      for (std::uint32_t c = 0; c < correspondence_count_; ++c) support += correspondences_[c].weight;
+      if (support > best_support * 1.05) {  // prefer the earlier (smaller) offset on near ties
+        best_support = support;
+        best = candidate;
+      }
+    }
+  }
+  return best;
+}
+
 template <typename CostPolicy>
 double Registration::evaluate(std::span<const SurfacePoint> source, const SE2& pose,
                               const RegistrationParams& params, Eigen::Matrix3d& h,

@@ -52,7 +52,7 @@ bool fit_surface_point(std::span<const Point2> points, std::span<const std::uint
   const Eigen2 e = eigen_symmetric(cov);
   if (!(e.lambda_min > 0.0) || !(e.lambda_max > 0.0)) return false;
   const double condition = e.lambda_max / e.lambda_min;
-  if (!(condition <= params.max_condition) || !(cov.determinant() > params.min_determinant)) return false;
+  if (!(condition <= params.max_condition) || !(e.lambda_min * e.lambda_max > params.min_determinant)) return false;
   out.mean = mean;
   out.normal = e.v_min.dot(-mean) >= 0.0 ? e.v_min : Eigen::Vector2d(-e.v_min);
   out.covariance = cov;

@@ -38,6 +38,9 @@ struct FilterParams {
 
 struct MotionParams {
   bool compensate = true;       // de-skew points by their azimuth timestamps
+  // After registration the scan's own velocity is known better than the prediction was;
+  // when it differs enough to change the skew, de-skew and register again (at most this often).
+  std::uint32_t refine_passes = 1;
 };
 
 struct SurfaceParams {
@@ -64,10 +67,13 @@ struct RegistrationParams {
   double p2d_regularization = 0.1;         // P2D: target covariance (reg*I + R S R^T)
   std::uint32_t min_correspondences = 10;  // fewer: registration failed, prediction only
   double degenerate_eigenvalue = 1.0;      // smaller min eigenvalue of J^T W J: Status::Degraded
+  // With no velocity yet (first scans after start/reset), try a few forward/backward and yaw
+  // offsets as initial guesses so that a start at speed still converges.
+  bool initial_search = true;
 };
 
 struct KeyframeParams {
-  std::uint32_t window = 1;                // s: keyframes registered against jointly
+  std::uint32_t window = 3;                // s: keyframes registered against jointly (CFEAR-2)
   double translation_m = 1.5;
   double rotation_deg = 5.0;
 };

@@ -47,6 +47,11 @@ class Registration {
   RegistrationOutcome align(std::span<const SurfacePoint> source, const SE2& guess,
                             const RegistrationParams& params) noexcept;
 
+  // Coarse search for a start when no velocity is known: offsets along x (-5 .. 10 m) and
+  // in yaw (-10 .. 10 deg) around `guess`; returns the one with the most support.
+  SE2 search_initial(std::span<const SurfacePoint> source, const SE2& guess,
+                     const RegistrationParams& params) noexcept;
+
   // Association at `pose` with `radius`; exposed for tests. Returns the number found.
   std::uint32_t associate(std::span<const SurfacePoint> source, const SE2& pose, double radius,
                           const RegistrationParams& params) noexcept;

@@ -72,7 +72,12 @@ inline SE2 se2_exp(const Velocity2& vel, double dt) noexcept {
 inline Velocity2 se2_log(const SE2& delta, double dt) noexcept {
   if (!(dt > 0.0)) return {};
   const double theta = wrap_angle(delta.yaw);
-  const Eigen::Vector2d v = se2_v(theta).inverse() * delta.t();
+  // V = [a -b; b a] has inverse [a b; -b a] / (a^2 + b^2).
+  const Eigen::Matrix2d m = se2_v(theta);
+  const double a = m(0, 0);
+  const double b = m(1, 0);
+  const double d = a * a + b * b;
+  const Eigen::Vector2d v((a * delta.x + b * delta.y) / d, (-b * delta.x + a * delta.y) / d);
   return {v.x() / dt, v.y() / dt, theta / dt};
 }
 

@@ -48,8 +48,9 @@ class SpatialGrid {
 
  private:
   std::int64_t coord(double v) const noexcept {
-    // Clamped so that a wild coordinate can never overflow the integer conversion.
-    return static_cast<std::int64_t>(std::floor(std::clamp(v * inv_cell_, -1.0e9, 1.0e9)));
+    // Clamped (NaN included) so that a wild coordinate never overflows the conversion.
+    const double s = v * inv_cell_;
+    return static_cast<std::int64_t>(s >= -1.0e9 ? (s <= 1.0e9 ? std::floor(s) : 1.0e9) : -1.0e9);
   }
   static std::uint64_t key(std::int64_t cx, std::int64_t cy) noexcept {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |

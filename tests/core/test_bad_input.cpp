@@ -1,0 +1,155 @@
+// Bad input never crashes: each case yields a status and a prediction-only pose.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "cfear/odometry.hpp"
+#include "synthetic_world.hpp"
+
+using namespace cfear;
+
+namespace {
+
+struct Fixture {
+  synth::Trajectory traj{{{10.0, 8.0, 0.0}}};
+  synth::World world = synth::world_along(traj, 4);
+  synth::ScanSpec spec = [] {
+    synth::ScanSpec s;
+    s.bins = 1500;
+    return s;
+  }();
+  synth::Rng rng{2};
+  synth::ScanBuffer buf;
+  Odometry odo{*preset("cfear-1")};
+  int next = 0;
+
+  const Result& good() {
+    synth::render(world, traj, 0.25 * next, 1'000'000'000 + 250'000'000LL * next, spec, rng, buf);
+    ++next;
+    return odo.process(buf.view());
+  }
+};
+
+}  // namespace
+
+TEST_CASE("structurally bad scans are rejected with a reason", "[bad-input]") {
+  Fixture f;
+  for (int i = 0; i < 4; ++i) f.good();
+  const Result& ok = f.good();
+  REQUIRE((ok.status == Status::Ok || ok.status == Status::Degraded));
+  const Pose2 last = ok.pose;
+  const auto expect = [&](const PolarScanView& v, InputError e) {
+    const Result& r = f.odo.process(v);
+    CHECK(r.status == Status::InvalidInput);
+    CHECK(r.input_error == e);
+    CHECK(r.pose.x == last.x);
+    CHECK(r.pose.y == last.y);
+    CHECK(std::string(to_string(r.input_error)) != "unknown");
+  };
+  PolarScanView empty;
+  expect(empty, InputError::EmptyScan);
+  PolarScanView v = f.buf.view();
+  v.bins8 = nullptr;
+  expect(v, InputError::NullData);
+  v = f.buf.view();
+  v.stamp_ns = nullptr;
+  expect(v, InputError::NullData);
+  v = f.buf.view();
+  v.azimuth_count = 401;  // capacity is 400
+  expect(v, InputError::OverCapacity);
+  v = f.buf.view();
+  v.bin_count = 5000;
+  v.row_stride = 5000;
+  expect(v, InputError::OverCapacity);
+  v = f.buf.view();
+  v.range_resolution_m = std::numeric_limits<double>::quiet_NaN();
+  expect(v, InputError::BadResolution);
+  v.range_resolution_m = -0.1;
+  expect(v, InputError::BadResolution);
+  v = f.buf.view();
+  v.range_offset_m = std::numeric_limits<double>::infinity();
+  expect(v, InputError::BadResolution);
+  v = f.buf.view();
+  v.row_stride = 10;
+  expect(v, InputError::BadStride);
+  std::vector<double> angles = f.buf.angles;
+  angles[17] = std::numeric_limits<double>::infinity();
+  v = f.buf.view();
+  v.azimuth_rad = angles.data();
+  expect(v, InputError::BadAngle);
+  std::vector<std::int64_t> stamps = f.buf.stamps;
+  stamps[100] = stamps[99] - 1;  // backwards within the scan
+  v = f.buf.view();
+  v.stamp_ns = stamps.data();
+  expect(v, InputError::NonMonotonicTime);
+  // The same scan again: older than the previous one.
+  f.next -= 1;
+  synth::render(f.world, f.traj, 0.25 * (f.next - 1), 1'000'000'000 + 250'000'000LL * (f.next - 1), f.spec, f.rng,
+                f.buf);
+  expect(f.buf.view(), InputError::NonMonotonicTime);
+  // After all that, good scans track again.
+  f.next += 1;
+  const Status again = f.good().status;
+  CHECK((again == Status::Ok || again == Status::Degraded));
+}
+
+TEST_CASE("all-zero and saturated scans give prediction-only or degraded results", "[bad-input]") {
+  Fixture f;
+  for (int i = 0; i < 4; ++i) f.good();
+  const Velocity2 vel = f.good().velocity;
+  REQUIRE(vel.vx == Approx(8.0).margin(0.5));
+  std::fill(f.buf.bins.begin(), f.buf.bins.end(), 0);
+  for (auto& s : f.buf.stamps) s += 250'000'000;
+  const Result zero = f.odo.process(f.buf.view());
+  CHECK(zero.status == Status::PredictionOnly);
+  CHECK(zero.point_count == 0);
+  CHECK(zero.velocity.vx == vel.vx);
+  std::fill(f.buf.bins.begin(), f.buf.bins.end(), 255);
+  for (auto& s : f.buf.stamps) s += 250'000'000;
+  const Result sat = f.odo.process(f.buf.view());
+  CHECK(sat.point_count > 0);
+  CHECK(std::isfinite(sat.pose.x));
+  CHECK(std::isfinite(sat.pose.yaw));
+  CHECK(sat.status != Status::InvalidInput);
+  f.next += 2;
+  const Result& back = f.good();
+  CHECK(std::isfinite(back.pose.x));
+}
+
+TEST_CASE("too few surface points: prediction only, velocity kept", "[bad-input]") {
+  Fixture f;
+  for (int i = 0; i < 5; ++i) f.good();
+  // Keep just 3 azimuths of returns: almost no surface points.
+  for (std::uint32_t a = 3; a < f.buf.azimuths; ++a) {
+    std::fill_n(f.buf.bins.begin() + static_cast<std::ptrdiff_t>(a * f.buf.bin_count), f.buf.bin_count, 0);
+  }
+  for (auto& s : f.buf.stamps) s += 250'000'000;
+  const Result& p = f.odo.process(f.buf.view());
+  CHECK(p.status == Status::PredictionOnly);
+  CHECK(p.surface_point_count < 10);
+  CHECK(p.velocity.vx == Approx(8.0).margin(0.5));
+  CHECK(p.pose.x > 0.0);  // predicted forward with the velocity
+}
+
+TEST_CASE("bad parameters are rejected at construction naming the parameter", "[bad-input]") {
+  Config c = *preset("cfear-1");
+  c.filter.z_min = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_THROWS_AS(Odometry(c), std::invalid_argument);
+  try {
+    Odometry o(c);
+  } catch (const std::invalid_argument& e) {
+    CHECK(std::string(e.what()).find("filter.z_min") != std::string::npos);
+  }
+  c = *preset("cfear-1");
+  c.keyframes.window = 0;
+  CHECK_THROWS_WITH(Odometry(c), Catch::Contains("keyframes.window"));
+  c = *preset("cfear-1");
+  c.surface.resolution_m = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(Odometry(c), Catch::Contains("surface.resolution_m"));
+  c = *preset("cfear-1");
+  c.capacity.max_points = 0;
+  CHECK_THROWS_WITH(Odometry(c), Catch::Contains("capacity.max_points"));
+}

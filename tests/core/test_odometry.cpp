@@ -1,0 +1,107 @@
+// The whole estimator over synthetic drives: polar scans rendered from a 2-D world of walls
+// and poles with per-azimuth timestamps and motion during the sweep.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "drive.hpp"
+
+using namespace cfear;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+synth::ScanSpec test_spec() {
+  synth::ScanSpec spec;
+  spec.bins = 2000;  // 87.6 m of 0.0438 m bins: keeps the test fast in sanitizer builds
+  return spec;
+}
+
+std::size_t not_tracking(const test::DriveReport& rep) {
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < rep.results.size(); ++i) {
+    n += rep.results[i].status != Status::Ok && rep.results[i].status != Status::Degraded;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("odometry tracks a drive with turns", "[odometry]") {
+  const synth::Trajectory traj(synth::Trajectory::ramped(
+      {{2.0, 10.0, 0.0}, {3.0, 10.0, 20.0 * kDeg}, {5.0, 10.0, 0.0}, {4.0, 10.0, -0.3}, {6.0, 10.0, 0.05}}, 0.5));
+  const auto world = synth::world_along(traj, 3);
+  const auto rep = test::run_drive(Config{}, traj, world, test_spec(), 80);
+  INFO("path " << rep.path_length << " m, final error " << rep.final_translation_error << " m, yaw "
+               << rep.final_yaw_error_deg << " deg");
+  CHECK(rep.results[0].status == Status::Initialising);
+  CHECK(not_tracking(rep) == 0);
+  CHECK(rep.path_length > 190.0);
+  CHECK(rep.final_translation_error < 0.01 * rep.path_length);
+  CHECK(rep.final_yaw_error_deg < 0.5);
+  // Body-frame velocity: forward ~10 m/s, no sideways speed.
+  const Result& last = rep.results.back();
+  CHECK(last.velocity.vx == Approx(10.0).margin(0.5));
+  CHECK(std::abs(last.velocity.vy) < 0.5);
+  CHECK(last.velocity.yaw_rate == Approx(0.05).margin(0.05));
+  CHECK(last.point_count > 0);
+  CHECK(last.surface_point_count > 0);
+  CHECK(last.quality.correspondences >= 10);
+  CHECK(last.covariance[0] > 0.0);
+  CHECK(last.covariance[4] > 0.0);
+  CHECK(last.covariance[8] > 0.0);
+}
+
+TEST_CASE("odometry stays put at standstill and makes no keyframes", "[odometry]") {
+  const synth::Trajectory street({{12.0, 10.0, 0.02}}, SE2{-60.0, 0.0, 0.0});
+  const auto world = synth::world_along(street, 5);
+  const synth::Trajectory still({{30.0, 0.0, 0.0}});
+  const auto rep = test::run_drive(*preset("cfear-1"), still, world, test_spec(), 30);
+  CHECK(not_tracking(rep) == 0);
+  // Speckle and clutter differ between scans: a few cm of jitter, but no drift, because the
+  // keyframe stays the same.
+  CHECK(rep.max_translation_error < 0.15);
+  CHECK(rep.final_translation_error < 0.1);
+  CHECK(rep.final_yaw_error_deg < 0.1);
+  for (std::size_t i = 1; i < rep.results.size(); ++i) CHECK_FALSE(rep.results[i].new_keyframe);
+  CHECK(std::abs(rep.results.back().velocity.vx) < 0.1);
+}
+
+TEST_CASE("odometry follows a 40 deg/s turn and 20 m/s", "[odometry]") {
+  // Speed and yaw rate change within 1 s (about 1.2 g at most), as a vehicle can.
+  const synth::Trajectory traj(synth::Trajectory::ramped(
+      {{2.0, 20.0, 0.0}, {2.0, 8.0, 40.0 * kDeg}, {3.0, 20.0, 0.0}, {2.0, 8.0, -40.0 * kDeg}, {3.0, 20.0, 0.0}}, 1.0));
+  const auto world = synth::world_along(traj, 9);
+  const auto rep = test::run_drive(*preset("cfear-1"), traj, world, test_spec(), 48);
+  INFO("path " << rep.path_length << " m, final error " << rep.final_translation_error << " m, yaw "
+               << rep.final_yaw_error_deg << " deg");
+  CHECK(not_tracking(rep) == 0);
+  CHECK(rep.final_translation_error < 0.02 * rep.path_length);
+  CHECK(rep.final_yaw_error_deg < 1.0);
+}
+
+TEST_CASE("odometry reset keeps the pose continuous and re-initialises", "[odometry]") {
+  const synth::Trajectory traj({{10.0, 8.0, 0.0}});
+  const auto world = synth::world_along(traj, 4);
+  Odometry odo(*preset("cfear-2"));
+  synth::Rng rng(1);
+  synth::ScanBuffer buf;
+  const synth::ScanSpec spec = test_spec();
+  Pose2 before;
+  for (int i = 0; i < 12; ++i) {
+    synth::render(world, traj, 0.25 * i, 1'000'000'000 + 250'000'000LL * i, spec, rng, buf);
+    const Result& r = odo.process(buf.view());
+    if (i == 5) {
+      before = r.pose;
+      odo.reset();
+    }
+    if (i == 6) {
+      CHECK(r.status == Status::Initialising);
+      CHECK(r.new_keyframe);
+      CHECK(r.pose.x == Approx(before.x));  // no velocity after reset: the pose stays
+    }
+    if (i > 6) CHECK((r.status == Status::Ok || r.status == Status::Degraded));
+  }
+}

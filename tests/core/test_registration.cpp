@@ -1,0 +1,210 @@
+// Registration recovers a known SE(2) motion (P2L, P2P, P2D), and the robust losses keep
+// the estimate with 30 % injected outliers.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "cfear/keyframes.hpp"
+#include "cfear/registration.hpp"
+#include "cfear/registration_policies.hpp"
+#include "scene.hpp"
+#include "synthetic_world.hpp"
+
+using namespace cfear;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::vector<SurfacePoint> surface_points_of(const std::vector<Point2>& pts, const SurfaceParams& params) {
+  SurfacePointExtractor ex(static_cast<std::uint32_t>(pts.size()), 4096);
+  std::vector<SurfacePoint> out(4096);
+  const auto n = ex.run(pts, params, 60.0, out);
+  out.resize(n);
+  return out;
+}
+
+// The target's surface points seen from `motion`: identical surfaces in another frame.
+std::vector<SurfacePoint> moved(const std::vector<SurfacePoint>& target, const SE2& motion) {
+  const SE2 inv = motion.inverse();
+  const Eigen::Matrix2d r = inv.R();
+  std::vector<SurfacePoint> out = target;
+  for (auto& s : out) {
+    s.mean = inv * s.mean;
+    s.normal = r * s.normal;
+    s.covariance = r * s.covariance * r.transpose();
+  }
+  return out;
+}
+
+struct Setup {
+  KeyframeWindow keyframes{1, 4096};
+  Registration reg{4096, 1, 4096};
+};
+
+RegistrationOutcome register_once(Setup& s, const std::vector<SurfacePoint>& target,
+                                  const std::vector<SurfacePoint>& source, const SE2& guess,
+                                  const RegistrationParams& params) {
+  s.keyframes.clear();
+  s.keyframes.add(SE2{}, target);
+  s.reg.set_target(s.keyframes, params);
+  return s.reg.align(source, guess, params);
+}
+
+}  // namespace
+
+TEST_CASE("registration recovers a known motion with each cost", "[registration]") {
+  const auto world = test::walls_and_poles();
+  SurfaceParams sp;
+  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
+  REQUIRE(target.size() > 50);
+  const SE2 truth{1.3, -0.4, 3.0 * kDeg};
+  const auto source = moved(target, truth);
+  for (const Cost cost : {Cost::P2L, Cost::P2P, Cost::P2D}) {
+    for (const Solver solver : {Solver::LevenbergMarquardt, Solver::GaussNewton}) {
+      INFO("cost " << static_cast<int>(cost) << " solver " << static_cast<int>(solver));
+      RegistrationParams rp;
+      rp.cost = cost;
+      rp.solver = solver;
+      Setup s;
+      const auto out = register_once(s, target, source, SE2{}, rp);  // guess: no motion
+      REQUIRE(out.converged);
+      CHECK(std::abs(out.pose.x - truth.x) < 0.01);
+      CHECK(std::abs(out.pose.y - truth.y) < 0.01);
+      CHECK(std::abs(out.pose.yaw - truth.yaw) < 0.05 * kDeg);
+      CHECK(out.correspondences > 50);
+      CHECK(out.min_information_eigenvalue > 0.0);
+      CHECK(out.outer_passes >= rp.min_outer_passes);
+      CHECK(out.outer_passes <= rp.max_outer_passes);
+    }
+  }
+}
+
+TEST_CASE("registration between independently extracted scans (P2L)", "[registration]") {
+  // Both scans see the same walls but their grids fall differently on them.
+  const auto world = test::walls_and_poles();
+  SurfaceParams sp;
+  const SE2 truth{0.9, 0.35, -2.0 * kDeg};
+  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
+  const auto source = surface_points_of(test::in_frame(world, truth), sp);
+  RegistrationParams rp;
+  Setup s;
+  const auto out = register_once(s, target, source, SE2{}, rp);
+  REQUIRE(out.converged);
+  CHECK(std::abs(out.pose.x - truth.x) < 0.01);
+  CHECK(std::abs(out.pose.y - truth.y) < 0.01);
+  CHECK(std::abs(out.pose.yaw - truth.yaw) < 0.05 * kDeg);
+}
+
+TEST_CASE("robust losses keep the estimate with 30 % outliers", "[registration]") {
+  const auto world = test::walls_and_poles();
+  SurfaceParams sp;
+  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
+  const SE2 truth{1.0, 0.5, 2.0 * kDeg};
+  auto source = moved(target, truth);
+  // Replace 30 % of the source points by false surfaces displaced 0.4-1.2 m along their
+  // normal, all to the same side: a consistent pull that a quadratic loss follows.
+  synth::Rng rng(11);
+  const std::size_t outliers = source.size() * 3 / 10;
+  for (std::size_t i = 0; i < outliers; ++i) {
+    auto& s = source[i * source.size() / outliers];
+    s.mean += rng.uniform(0.4, 1.2) * s.normal;
+  }
+  const auto error_with = [&](Loss loss, double scale) {
+    RegistrationParams rp;
+    rp.loss = loss;
+    rp.loss_scale = scale;
+    Setup s;
+    const auto out = register_once(s, target, source, SE2{}, rp);
+    REQUIRE(out.converged);
+    return std::hypot(out.pose.x - truth.x, out.pose.y - truth.y) + 10.0 * std::abs(out.pose.yaw - truth.yaw);
+  };
+  const double none = error_with(Loss::None, 0.1);
+  const double huber = error_with(Loss::Huber, 0.1);
+  const double cauchy = error_with(Loss::Cauchy, 0.1);
+  INFO("none " << none << " huber " << huber << " cauchy " << cauchy);
+  CHECK(none > 0.1);    // the outliers do pull a non-robust estimate away
+  CHECK(huber < 0.5 * none);
+  CHECK(cauchy < 0.02);
+}
+
+TEST_CASE("registration fails cleanly without support", "[registration]") {
+  Setup s;
+  RegistrationParams rp;
+  std::vector<SurfacePoint> few(3);
+  for (std::size_t i = 0; i < few.size(); ++i) few[i].mean = Eigen::Vector2d(10.0 * static_cast<double>(i), 5.0);
+  const auto out = register_once(s, few, few, SE2{}, rp);
+  CHECK_FALSE(out.converged);  // 3 < min_correspondences
+  Registration lonely(16, 1, 16);
+  CHECK_FALSE(lonely.align(few, SE2{}, rp).converged);  // no target at all
+}
+
+TEST_CASE("association honours radius and normal agreement, per keyframe", "[registration]") {
+  KeyframeWindow kf(2, 8);
+  SurfacePoint a;
+  a.mean = {10.0, 0.0};
+  a.normal = {-1.0, 0.0};
+  a.count = 10;
+  a.planarity = 3.0;
+  kf.add(SE2{}, std::vector<SurfacePoint>{a});
+  kf.add(SE2{0.5, 0.0, 0.0}, std::vector<SurfacePoint>{a});  // same surface, second keyframe
+  RegistrationParams rp;
+  Registration reg(8, 2, 8);
+  reg.set_target(kf, rp);
+  SurfacePoint src = a;
+  src.mean = {10.5, 1.0};
+  CHECK(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 2.0, rp) == 2);  // one per keyframe
+  CHECK(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 0.9, rp) == 0);  // a: 1.1 m, b: 1.0 m away
+  src.normal = Eigen::Vector2d(-std::cos(40.0 * kDeg), std::sin(40.0 * kDeg));
+  CHECK(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 2.0, rp) == 0);  // 40 deg > 30 deg
+  src.normal = Eigen::Vector2d(-std::cos(20.0 * kDeg), std::sin(20.0 * kDeg));
+  REQUIRE(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 2.0, rp) == 2);
+  CHECK(reg.correspondences()[0].weight == Approx(std::cos(20.0 * kDeg)));
+}
+
+TEST_CASE("similarity weights and robust loss policies", "[registration]") {
+  CHECK(similarity(4.0, 4.0) == 1.0);
+  CHECK(similarity(2.0, 6.0) == Approx(0.5));
+  CHECK(correspondence_weight(Weighting::Uniform, 1, 100, 1, 9, 0.9) == 1.0);
+  CHECK(correspondence_weight(Weighting::Similarity, 2, 6, 3, 3, 0.9) == Approx(0.45));
+  CHECK(robust_weight(Loss::Huber, 0.1, 0.05) == 1.0);
+  CHECK(robust_weight(Loss::Huber, 0.1, 1.0) == Approx(0.1));
+  CHECK(robust_cost(Loss::Huber, 0.1, 1.0) == Approx(0.095));
+  CHECK(robust_weight(Loss::Cauchy, 0.1, 0.1) == Approx(0.5));
+  CHECK(robust_cost(Loss::None, 0.1, 2.0) == Approx(2.0));
+}
+
+TEST_CASE("analytic Jacobians match finite differences", "[registration]") {
+  const Eigen::Vector2d p(7.0, -3.0);
+  const Eigen::Vector2d mean(6.0, 2.0);
+  const Eigen::Vector2d normal = Eigen::Vector2d(0.6, -0.8);
+  Eigen::Matrix2d w;
+  w << 2.0, 0.3, 0.0, 1.5;
+  const TargetView t{mean, normal, w};
+  const auto residual = [&](const Eigen::Vector3d& x, auto policy) {
+    typename decltype(policy)::Residual r;
+    typename decltype(policy)::Jacobian j;
+    const SE2 pose{x(0), x(1), x(2)};
+    Eigen::Matrix2d d;
+    const Eigen::Matrix2d rot = pose.R();
+    d << rot(0, 1), -rot(0, 0), rot(0, 0), rot(0, 1);
+    decltype(policy)::eval(pose * p, d * p, t, r, j);
+    return std::make_pair(r, j);
+  };
+  const Eigen::Vector3d x0(0.3, -0.2, 0.4);
+  const auto check = [&](auto policy) {
+    const auto [r0, j0] = residual(x0, policy);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d dx = Eigen::Vector3d::Zero();
+      dx(k) = 1e-6;
+      const auto [r1, j1] = residual(x0 + dx, policy);
+      const auto numeric = ((r1 - r0) / 1e-6).eval();
+      CHECK((numeric - j0.col(k)).norm() < 1e-5);
+    }
+  };
+  check(PointToLine{});
+  check(PointToPoint{});
+  check(PointToDistribution{});
+}
