@@ -35,11 +35,11 @@ TEST_CASE("a tcpdump capture of cfear serve on loopback replays to the served sc
   const SynthRadar radar;
   serve::FakeRadarOptions o;
   o.realtime = true;
-  o.speed = 4.0;  // four times real time: 4 rotations in 0.25 s
+  o.speed = 1.0;  // real time: 4 rotations in 1 s (tcpdump must keep up)
   test::ServerThread server(o, radar, 4);
   const auto pcap = dir / "lo.pcap";
   const auto log = dir / "tcpdump.log";
-  test::ChildProcess dump({tcpdump, "-i", "lo", "--immediate-mode", "-U", "-n", "-s", "0", "-w", pcap.string(), "tcp", "port",
+  test::ChildProcess dump({tcpdump, "-i", "lo", "--immediate-mode", "-U", "-n", "-B", "32768", "-s", "0", "-w", pcap.string(), "tcp", "port",
                            std::to_string(server.port())},
                           log.string());
   // tcpdump says "listening on lo" once the capture runs.
@@ -71,26 +71,47 @@ TEST_CASE("a tcpdump capture of cfear serve on loopback replays to the served sc
   REQUIRE(dump.wait(5.0) == 0);
   INFO(dump.log());
 
+  // A loaded machine can make the kernel drop packets before tcpdump reads them ("N packets
+  // dropped by kernel"): then the capture really has holes, which must be reported as gaps,
+  // and whatever is replayed must still be right.
+  const bool kernel_dropped = dump.log().find("\n0 packets dropped by kernel") == std::string::npos;
+  capture::PcapReader reader(pcap, server.port());
+  capture::Chunk c;
+  while (reader.next(c)) {
+  }
+  CHECK(reader.stats().connections == 1);
+  if (kernel_dropped) CHECK(reader.stats().tcp.gaps >= 1);
+  else CHECK(reader.stats().tcp.gaps == 0);
+
   capture::CaptureSource src(pcap, capture::CaptureOptions{.radar_port = server.port()});
   CHECK(src.format() == capture::CaptureFormat::Pcap);
   CHECK(src.sensor().azimuths == radar.azimuths);
   CHECK(src.sensor().bins == radar.bins);
   datasets::OwnedScan s;
   std::uint32_t n = 0;
-  std::size_t bad = 0;
+  std::size_t wrong = 0, missing = 0;
   while (src.next(s)) {
-    for (std::uint32_t a = 0; a < radar.azimuths; ++a)
-      bad += !s.valid[a] || s.stamp_ns[a] != radar.stamp(n, a) || s.bins8[a * radar.bins + 7] != SynthRadar::bin_value(n, a, 7);
+    // Which rotation: from the stamp of the first valid azimuth.
+    std::uint32_t a0 = 0;
+    while (a0 < radar.azimuths && !s.valid[a0]) ++a0;
+    REQUIRE(a0 < radar.azimuths);
+    const auto rot = static_cast<std::uint32_t>((s.stamp_ns[a0] - radar.t0_ns) / 250'000'000);
+    for (std::uint32_t a = 0; a < radar.azimuths; ++a) {
+      if (!s.valid[a]) {
+        ++missing;
+        continue;
+      }
+      wrong += s.stamp_ns[a] != radar.stamp(rot, a) || s.bins8[a * radar.bins + 7] != SynthRadar::bin_value(rot, a, 7);
+    }
     ++n;
   }
-  CHECK(n == 4);
-  CHECK(bad == 0);
-  CHECK(src.notes().empty());
-  CHECK(src.stats().rejected == 0);
-  capture::PcapReader reader(pcap, server.port());
-  capture::Chunk c;
-  while (reader.next(c)) {
+  CHECK(wrong == 0);
+  if (!kernel_dropped) {
+    CHECK(n == 4);
+    CHECK(missing == 0);
+    CHECK(src.notes().empty());
+    CHECK(src.stats().rejected == 0);
+  } else {
+    WARN("the kernel dropped captured packets on this loaded machine; checked gap reporting only");
   }
-  CHECK(reader.stats().connections == 1);
-  CHECK(reader.stats().tcp.gaps == 0);
 }

@@ -18,3 +18,14 @@ if(TARGET cfeard)
 else()
   target_compile_definitions(test_hil_uml PRIVATE CFEARD="")
 endif()
+
+# End to end on loopback (no UML): needs cfeard, the daemon config loader, the simulator and eval.
+if(TARGET cfeard AND TARGET cfear::sim AND TARGET cfear::eval AND TARGET cfear_daemon_config)
+  cfear_add_test(test_e2e_loopback
+    SOURCES test_e2e_loopback.cpp
+    LIBS cfear::capture cfear::sim cfear::eval cfear_daemon_config cfear::core cfear::firmware_if cfear::can_drivers
+    LABELS hil TIMEOUT 180)
+  target_compile_definitions(test_e2e_loopback PRIVATE
+    HIL_DIR="${CMAKE_CURRENT_SOURCE_DIR}" SERVE_CLI="$<TARGET_FILE:cfear_serve_cli>" CFEARD="$<TARGET_FILE:cfeard>")
+  add_dependencies(test_e2e_loopback cfear_serve_cli cfeard)
+endif()

@@ -61,7 +61,7 @@ std::string daemon_config(const fs::path& work) {
 std::string guest_script(const fs::path& capture, const std::string& before, const std::string& during) {
   return std::string("cd \"$1\"\n") +
          before +
-         "'" SERVE_CLI "' serve --capture '" + capture.string() + "' --port 6317 > serve.log 2>&1 &\n"
+         "'" SERVE_CLI "' serve --capture '" + capture.string() + "' --port 6317 --scans 20 > serve.log 2>&1 &\n"
          "serve=$!\n"
          "candump -L vcan0 > can.log 2> candump.err &\n"
          "dump=$!\n"
@@ -86,7 +86,7 @@ std::string guest_script(const fs::path& capture, const std::string& before, con
 
 TEST_CASE("cfeard publishes valid odometry frames on vcan0 inside user-mode Linux") {
   require_cfeard();
-  const fs::path capture = hil::sim_capture(5.0);  // 20 scans
+  const fs::path capture = hil::sim_capture(20.0);  // shared with the e2e test; 20 scans served
   REQUIRE_FALSE(capture.empty());
   const auto work = hil::work_dir("cfeard-vcan");
   std::ofstream(work / "cfeard.toml") << daemon_config(work);
@@ -129,7 +129,7 @@ TEST_CASE("cfeard publishes valid odometry frames on vcan0 inside user-mode Linu
 
 TEST_CASE("inside UML a full CAN queue is counted without blocking, and a downed link recovers") {
   require_cfeard();
-  const fs::path capture = hil::sim_capture(5.0);
+  const fs::path capture = hil::sim_capture(20.0);
   REQUIRE_FALSE(capture.empty());
   const auto work = hil::work_dir("cfeard-faults");
   std::ofstream(work / "cfeard.toml") << daemon_config(work);
