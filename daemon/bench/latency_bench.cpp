@@ -32,7 +32,8 @@ std::int64_t wall_ns() {
 
 double cpu_seconds(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string s((std::istreambuf_iterator<char>(in)), {});
+  std::string s;
+  std::getline(in, s);  // /proc/<pid>/stat is one line
   std::istringstream rest(s.substr(s.rfind(')') + 2));
   std::string field;
   std::vector<std::string> f;

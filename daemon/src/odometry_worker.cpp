@@ -11,6 +11,7 @@ namespace cfear::daemon {
 namespace {
 
 constexpr std::int64_t kIdleSleepNs = 1'000'000;
+constexpr std::int64_t kWaitNs = 20'000'000;  // bounds heartbeat spacing and stop latency
 
 class OdometryWorker final : public Worker {
  public:
@@ -29,9 +30,10 @@ class OdometryWorker final : public Worker {
         continue;
       }
       s_.odometry_beat.beat();
+      const std::uint32_t ticket = s_.azimuths_bell.ticket();
       const AzimuthSlot* slot = s_.azimuths.front();
       if (slot == nullptr) {
-        sleep_ns(kIdleSleepNs);
+        s_.azimuths_bell.wait(ticket, kWaitNs);  // rx rings at the end of each rotation
         continue;
       }
       const std::size_t finished = assembler_.add(*slot);
@@ -117,6 +119,7 @@ class OdometryWorker final : public Worker {
     out->processing_ns = took;
     out->last_recv_ns = scan.last_recv_ns;
     s_.results.commit();
+    s_.results_bell.ring();
     bump(s_.counters.processed);
   }
 

@@ -14,7 +14,7 @@ namespace cfear::daemon {
 namespace {
 
 namespace cc = cfear::can;
-constexpr std::int64_t kIdleSleepNs = 1'000'000;
+constexpr std::int64_t kWaitNs = 20'000'000;  // idle wake-up: status sets, sink service, heartbeat
 constexpr std::int64_t kCycleNs = cc::kCycleTimeMs * 1'000'000;
 constexpr std::int64_t kServiceNs = 100'000'000;
 
@@ -76,6 +76,7 @@ class OutputWorker final : public Worker {
         service(now);
         next_service = now + kServiceNs;
       }
+      const std::uint32_t ticket = s_.results_bell.ticket();
       if (const ScanReport* r = s_.results.front()) {
         publish(*r);
         s_.results.pop();
@@ -83,7 +84,7 @@ class OutputWorker final : public Worker {
       }
       if (now - last_set_ns_ >= 2 * kCycleNs && now - last_status_ns_ >= kCycleNs) status_only(now);
       update_fault(now);
-      sleep_ns(kIdleSleepNs);
+      s_.results_bell.wait(ticket, kWaitNs);
     }
     for (auto& sink : res_.sinks) sink->flush();
     res_.gpio->set_fault(true);

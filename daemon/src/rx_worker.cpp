@@ -205,6 +205,10 @@ class RxWorker final : public Worker {
     std::memcpy(slot->bins, fft.bins.data(), bins);
     s_.azimuths.commit();
     dropped_pending_ = 0;
+    // Wake the odometry thread when a rotation may be complete (its last index, or the first
+    // azimuth of the next one), or when the ring is getting full.
+    if (end_rotation_after_ || seen_in_rotation_ == 1 || s_.azimuths.size() > s_.azimuths.capacity() / 2)
+      s_.azimuths_bell.ring();
     if (end_rotation_after_) end_rotation();
     return true;
   }
@@ -255,6 +259,7 @@ class RxWorker final : public Worker {
     slot->dropped_before = dropped_pending_;
     slot->bin_count = 0;
     s_.azimuths.commit();
+    s_.azimuths_bell.ring();
     dropped_pending_ = 0;
     has_pending_marker_ = false;
     return true;

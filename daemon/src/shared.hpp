@@ -11,6 +11,7 @@
 #include "cfear/daemon/config.hpp"
 #include "cfear/daemon/counters.hpp"
 #include "cfear/daemon/daemon.hpp"
+#include "cfear/daemon/doorbell.hpp"
 #include "cfear/daemon/events.hpp"
 #include "cfear/daemon/pose_file.hpp"
 #include "cfear/daemon/spsc_ring.hpp"
@@ -62,6 +63,8 @@ struct Shared {
   std::vector<std::uint8_t> arena;      // bins of every azimuth slot
   SpscRing<AzimuthSlot> azimuths;       // rx -> odometry
   SpscRing<ScanReport> results;         // odometry -> output
+  Doorbell azimuths_bell;               // rx rang: a rotation (or marker) is complete in the ring
+  Doorbell results_bell;                // odometry rang: a result is ready
   EventQueue rx_events, odometry_events;
 
   // Producer-side helpers for events: a full queue loses the event, counted.

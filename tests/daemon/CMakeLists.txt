@@ -15,3 +15,4 @@ cfear_add_test(cfeard_process_test SOURCES cfeard_process_test.cpp
                LABELS integration TIMEOUT 120)
 target_compile_definitions(cfeard_process_test PRIVATE CFEARD_PATH="$<TARGET_FILE:cfeard>")
 add_dependencies(cfeard_process_test cfeard)
+cfear_add_test(daemon_events_test SOURCES events_test.cpp LIBS cfear_daemon LABELS unit)

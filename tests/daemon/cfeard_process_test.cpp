@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "support/daemon_harness.hpp"
 
@@ -53,7 +54,9 @@ int wait_exit(pid_t pid, int timeout_ms) {
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
@@ -108,5 +111,21 @@ TEST_CASE("cfeard with built-in defaults: READY=1 without a radar, clean exit wi
     CHECK(rc == 0);
     CHECK(took < 1000);
     CHECK(wait_for([&] { return notify.count("STOPPING=1") == 1; }, 1000));
+  }
+}
+
+TEST_CASE("cfeard real-time options: applied, or refused with exit 78 and the reason") {
+  const std::string path = write_temp("rt.toml", "[realtime]\npriority = 10\ncpu = 0\nlock_memory = true\n"
+                                                 "[radar]\nport = 1\n");
+  NotifySocket notify;
+  Child c = spawn({"--config", path}, {"NOTIFY_SOCKET=" + notify.path()});
+  // Either it runs (the system permits SCHED_FIFO, pinning and mlockall) or it says why not.
+  const bool ready = wait_for([&] { return notify.count("READY=1") == 1; }, 5000);
+  if (ready) {
+    ::kill(c.pid, SIGTERM);
+    CHECK(wait_exit(c.pid, 5000) == 0);
+  } else {
+    CHECK(wait_exit(c.pid, 5000) == 78);
+    CHECK_THAT(slurp(c.stderr_path), Catch::Contains("realtime."));
   }
 }

@@ -2,6 +2,9 @@
 // error classification and its clear failure on a kernel without CAN.
 #include <catch2/catch.hpp>
 
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -103,4 +106,33 @@ TEST_CASE("SocketCAN sink: a clear error without kernel CAN support, a down stat
   Frame f;
   CHECK(sink->write(f, 0) == WriteResult::Down);
   CHECK(sink->stats().dropped_down == 1);
+}
+
+TEST_CASE("SocketCAN sink on a vcan0 interface: frames arrive on the bus (runs where vcan0 exists)") {
+  const int probe = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (probe < 0 || ::if_nametoindex("vcan0") == 0) {
+    if (probe >= 0) ::close(probe);
+    WARN("no SocketCAN or no vcan0 here (the HIL tests run this under user-mode Linux)");
+    return;
+  }
+  // A second raw socket on the bus plays the receiving ECU.
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(::if_nametoindex("vcan0"));
+  REQUIRE(::bind(probe, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
+  timeval tv{1, 0};
+  ::setsockopt(probe, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  auto sink = make_sink("socketcan:vcan0");
+  REQUIRE(sink->up());
+  Frame f;
+  f.id = 0x305;
+  f.dlc = 8;
+  f.data = {1, 2, 3, 4, 5, 6, 7, 8};
+  REQUIRE(sink->write(f, 0) == WriteResult::Ok);
+  can_frame got{};
+  REQUIRE(::read(probe, &got, sizeof got) == static_cast<ssize_t>(sizeof got));
+  CHECK(got.can_id == 0x305);
+  CHECK(got.len == 8);
+  CHECK(got.data[7] == 8);
+  ::close(probe);
 }
