@@ -84,10 +84,13 @@ TEST_CASE("sim capture -> cfear serve -> cfeard -> CAN decodes to the offline po
   // (1) The live chain equals the offline replay of the same capture, scan for scan.
   const auto offline = offline_replay(capture);
   REQUIRE(offline.size() >= 70);
-  CHECK(d.sets.size() >= offline.size() - 1);  // the daemon may drop the last, cut rotation
   std::size_t matched = 0, differ = 0;
+  std::size_t no_stamp = 0;
   for (const auto& s : d.sets) {
-    REQUIRE(s.stamp_ns.has_value());
+    if (!s.stamp_ns) {  // "not available": a set published before the first estimate
+      ++no_stamp;
+      continue;
+    }
     for (const auto& o : offline) {
       if (std::llabs(o.stamp_ns - *s.stamp_ns) > 100'000) continue;  // wire: 0.1 ms
       ++matched;
@@ -96,7 +99,9 @@ TEST_CASE("sim capture -> cfear serve -> cfeard -> CAN decodes to the offline po
       break;
     }
   }
-  CHECK(matched == d.sets.size());
+  // Sets without a stamp are status-only (published while no scan is being processed).
+  CHECK(matched + no_stamp == d.sets.size());
+  CHECK(matched >= offline.size() - 1);
   CHECK(differ == 0);
 
   // (2) Against the simulator's ground truth: the KITTI drift of the CAN trajectory.
@@ -107,6 +112,7 @@ TEST_CASE("sim capture -> cfear serve -> cfeard -> CAN decodes to the offline po
     gt.poses.push_back(datasets::planar_pose(p.pose.x, p.pose.y, p.pose.yaw));
   }
   for (const auto& s : d.sets) {
+    if (!s.stamp_ns) continue;
     est.stamp_ns.push_back(*s.stamp_ns);
     est.poses.push_back(datasets::planar_pose(s.x_m, s.y_m, s.yaw_rad));
   }

@@ -76,8 +76,7 @@ std::string guest_script(const fs::path& capture, const std::string& before, con
          "echo $? > cfeard.rc\n"
          "t1=$(date +%s%N)\n"
          "echo $(( (t1 - t0) / 1000000 )) > stop_ms\n"
-         "kill $dump 2>/dev/null\n"
-         "for p in $(jobs -p); do kill $p 2>/dev/null; done\n"
+         "kill $dump ${after:-} 2>/dev/null\n"
          "wait\n"
          "exit 0\n";
 }
@@ -144,7 +143,8 @@ TEST_CASE("inside UML a full CAN queue is counted without blocking, and a downed
       "ip link set vcan0 down\n"
       "sleep 1\n"
       "ip link set vcan0 up\n"
-      "candump -L vcan0 > can-after.log 2>&1 &\n";
+      "candump -L vcan0 > can-after.log 2>&1 &\n"
+      "after=$!\n";
   const int rc = hil::run_in_uml(work, guest_script(capture, before, during), 150);
   const std::string log = hil::read_text(work / "cfeard.log");
   INFO("cfeard log:\n" << log);
