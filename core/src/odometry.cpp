@@ -23,6 +23,9 @@ const Config& checked(const Config& config) {
   return config;
 }
 
+// Longer gaps between scans (dropped scans, a paused stream) invalidate the velocity.
+constexpr double kMaxPredictionGap_s = 1.0;
+
 // Would de-skewing with `b` instead of `a` move points noticeably over half a sweep?
 bool skew_differs(const Velocity2& a, const Velocity2& b, double half_sweep_s) noexcept {
   const double dt = std::hypot(a.vx - b.vx, a.vy - b.vy) * half_sweep_s;
@@ -131,6 +134,11 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
   }
   result.stamp_ns = stamp;
   const double dt = have_previous ? static_cast<double>(stamp - previous_stamp) * 1e-9 : 0.0;
+  if (dt > kMaxPredictionGap_s) {
+    // After a long gap the old velocity says little: predict no motion and search instead.
+    velocity = {};
+    velocity_known = false;
+  }
   const double half_sweep = 0.5e-9 * static_cast<double>(scan.stamp_ns[scan.azimuth_count - 1] - scan.stamp_ns[0]);
 
   // 1. k strongest returns per azimuth.

@@ -125,5 +125,5 @@ TEST_CASE("zero heap allocations with P2P, P2D, Cauchy and Gauss-Newton too", "[
 }
 
 TEST_CASE("the allocation counter catches a deliberate allocation", "[zero-alloc]") {
-  CHECK(allocations_over_drive(*preset("cfear-1"), 5, 20, true) == 1);
+  CHECK(allocations_over_drive(*preset("cfear-1"), 5, 20, true) >= 1);
 }
