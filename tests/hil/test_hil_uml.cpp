@@ -58,10 +58,11 @@ std::string daemon_config(const fs::path& work) {
 
 // Guest script: serve the capture in real time, candump vcan0, run cfeard until the capture
 // has been served, then SIGTERM it. `during` runs while the daemon streams (fault steps).
-std::string guest_script(const fs::path& capture, const std::string& before, const std::string& during) {
+std::string guest_script(const fs::path& capture, const std::string& before, const std::string& during,
+                         int scans = 20) {
   return std::string("cd \"$1\"\n") +
          before +
-         "'" SERVE_CLI "' serve --capture '" + capture.string() + "' --port 6317 --scans 20 > serve.log 2>&1 &\n"
+         "'" SERVE_CLI "' serve --capture '" + capture.string() + "' --port 6317 --scans " + std::to_string(scans) + " > serve.log 2>&1 &\n"
          "serve=$!\n"
          "candump -L vcan0 > can.log 2> candump.err &\n"
          "dump=$!\n"
@@ -137,15 +138,17 @@ TEST_CASE("inside UML a full CAN queue is counted without blocking, and a downed
   const std::string before =
       "ip link set vcan0 txqueuelen 1\n"
       "tc qdisc add dev vcan0 root tbf rate 20kbit burst 32 limit 16 || exit 10\n";
+  // Binaries load slowly over hostfs: start the faults once frames are on the bus.
   const std::string during =
-      "sleep 2\n"
+      "for i in $(seq 200); do [ -s can.log ] && break; sleep 0.1; done\n"
+      "sleep 1.5\n"
       "tc qdisc del dev vcan0 root\n"   // queue back to normal
       "ip link set vcan0 down\n"
       "sleep 1\n"
       "ip link set vcan0 up\n"
       "candump -L vcan0 > can-after.log 2>&1 &\n"
       "after=$!\n";
-  const int rc = hil::run_in_uml(work, guest_script(capture, before, during), 150);
+  const int rc = hil::run_in_uml(work, guest_script(capture, before, during, 40), 150);
   const std::string log = hil::read_text(work / "cfeard.log");
   INFO("cfeard log:\n" << log);
   REQUIRE(rc == 0);
