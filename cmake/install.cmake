@@ -59,10 +59,11 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/firmware_if/can/cfear.dbc)
   install(FILES firmware_if/can/cfear.dbc DESTINATION ${CFEARD_DATADIR} ${_c})
 endif()
 
-# Documentation: whichever of these exist (other engineers' docs land during development).
-foreach(doc README.md docs/operating.md docs/can-bringup.md docs/can-contract.md docs/daemon.md
-            docs/cross-build.md packaging/copyright)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${doc})
+# Documentation: the README, every page in docs/ (operating.md first among them) and the
+# copyright file. CONFIGURE_DEPENDS: a page added later is picked up without a manual re-run.
+file(GLOB _cfeard_docs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+foreach(doc ${PROJECT_SOURCE_DIR}/README.md ${_cfeard_docs} ${PROJECT_SOURCE_DIR}/packaging/copyright)
+  if(EXISTS ${doc})
     install(FILES ${doc} DESTINATION ${CFEARD_DOCDIR} ${_c})
   endif()
 endforeach()
