@@ -1,10 +1,14 @@
-# Guest script (run inside UML by uml_run.sh): one frame through vcan0, captured by candump.
+# Guest script (run inside UML by uml_run.sh): frames through vcan0, captured by candump.
+# Programs load slowly over hostfs, so the frame is re-sent until candump has logged one.
 cd "$1" || exit 1
 candump -L vcan0 > smoke.candump &
 dump=$!
-sleep 0.3
-cansend vcan0 123#DEADBEEF
-sleep 0.3
+for i in $(seq 100); do
+  cansend vcan0 123#DEADBEEF
+  sleep 0.1
+  [ -s smoke.candump ] && break
+done
+sleep 0.2
 kill $dump
 wait $dump 2>/dev/null
 ip -details link show vcan0 > smoke.link

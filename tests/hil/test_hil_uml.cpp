@@ -17,12 +17,14 @@ TEST_CASE("vcan0 in user-mode Linux carries a frame from cansend to candump") {
   std::size_t bad = 0;
   const auto records = hil::read_candump(work / "smoke.candump", &bad);
   CHECK(bad == 0);
-  REQUIRE(records.size() == 1);
-  CHECK(records[0].ifname == "vcan0");
-  CHECK(records[0].frame.id == 0x123);
-  CHECK(records[0].frame.dlc == 4);
-  CHECK(records[0].frame.data[0] == 0xDE);
-  CHECK(records[0].frame.data[3] == 0xEF);
+  REQUIRE(records.size() >= 1);
+  for (const auto& r : records) {
+    CHECK(r.ifname == "vcan0");
+    CHECK(r.frame.id == 0x123);
+    CHECK(r.frame.dlc == 4);
+    CHECK(r.frame.data[0] == 0xDE);
+    CHECK(r.frame.data[3] == 0xEF);
+  }
   CHECK_THAT(hil::read_text(work / "smoke.link"), Catch::Contains("vcan"));
 }
 
