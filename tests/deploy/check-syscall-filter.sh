@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The unit's SystemCallFilter= and RestrictAddressFamilies= permit what cfeard really does.
 # cfeard runs under strace against `cfear serve --sim` on loopback (with a candump sink and a
-# pose file) for a few seconds, then gets SIGTERM. Every system call it made must be in the
+# pose file) until it has published a few poses, then gets SIGTERM. Every system call it made must be in the
 # unit's allow list (the @sets expanded by systemd-analyze, minus the ~ deny lists), and every
 # socket() address family in RestrictAddressFamilies=.
 #   check-syscall-filter.sh UNIT CFEARD CFEAR WORK_DIR [SECONDS]
@@ -53,15 +53,25 @@ EOF
 "$cfeard" --check-config "$work/cfeard.toml" >"$work/check.log" 2>&1 || { cat "$work/check.log"; fail "test config rejected"; }
 strace -f -qq -o "$work/trace" "$cfeard" --config "$work/cfeard.toml" >"$work/cfeard.log" 2>&1 &
 strace_pid=$!
-sleep "$seconds"
+# Run until cfeard has published a few poses (the whole pipeline ran), at least SECONDS, at most
+# 60 s: rendering simulated scans is slow on a loaded machine.
+for ((t = 0; t < 600; t++)); do
+  kill -0 "$strace_pid" 2>/dev/null || break
+  ((t >= seconds * 10)) && [ "$(wc -l <"$work/poses.txt" 2>/dev/null || echo 0)" -ge 3 ] && break
+  sleep 0.1
+done
+if ! kill -0 "$strace_pid" 2>/dev/null; then
+  wait "$strace_pid"; rc=$?
+  tail -20 "$work/cfeard.log"; fail "cfeard exited by itself (status $rc) before SIGTERM"
+fi
 # SIGTERM to cfeard itself (strace's child), then wait for strace to finish writing.
 cfeard_pid=$(pgrep -P "$strace_pid" | head -n1)
-[ -n "$cfeard_pid" ] || { cat "$work/cfeard.log"; fail "cfeard is not running under strace"; }
+[ -n "$cfeard_pid" ] || { tail -20 "$work/cfeard.log"; fail "cfeard is not running under strace"; }
 kill -TERM "$cfeard_pid"
 wait "$strace_pid"; rc=$?
 [ "$rc" -eq 0 ] || { tail -20 "$work/cfeard.log"; fail "cfeard exited $rc after SIGTERM"; }
 [ -s "$work/poses.txt" ] || { tail -20 "$work/cfeard.log"; fail "cfeard wrote no poses: it did not really run the pipeline"; }
-echo "cfeard ran ${seconds}s: $(wc -l <"$work/poses.txt") poses, $(wc -l <"$work/can.log" 2>/dev/null || echo 0) CAN frames"
+echo "cfeard ran $((t / 10)) s: $(wc -l <"$work/poses.txt") poses, $(wc -l <"$work/can.log" 2>/dev/null || echo 0) CAN frames"
 
 # --- compare ----------------------------------------------------------------------------------
 # Lines look like "1234 openat(AT_FDCWD, …) = 3" or "1234 <... read resumed>…": take the names.
