@@ -14,3 +14,12 @@ cfear_add_test(test_sim_calibration
   LIBS cfear::sim
   LABELS unit
   NO_DISCOVER)
+
+# The estimator on simulated sequences (release build; ~30 s).
+if(TARGET cfear::core)
+  cfear_add_test(test_sim_estimator
+    SOURCES test_estimator_on_sim.cpp
+    LIBS cfear::sim cfear::core
+    LABELS accuracy
+    TIMEOUT 600)
+endif()

@@ -24,7 +24,7 @@ TEST_CASE("simulated intensity statistics are within tolerance of the real CIR20
   spec.seed = 1;
   spec.length_m = 300.0;
   auto seq = std::make_shared<const Sequence>(spec);
-  ScanRenderer r(seq->world(), seq->sensor(), 77);
+  ScanRenderer r(seq->world(), seq->sensor(), seq->noise_seed());
   StatsAccumulator acc;
   cfear::datasets::OwnedScan scan;
   for (std::size_t k = 40; k < seq->scan_count() && k < 200; k += 40) {

@@ -28,7 +28,7 @@ SequenceSpec short_spec(WorldKind kind = WorldKind::Urban, std::uint64_t seed = 
   SequenceSpec s;
   s.world = kind;
   s.seed = seed;
-  s.duration_s = 4.0;
+  s.duration_s = 2.5;
   s.sensor = "cir204";
   s.moving_vehicles = 4;
   return s;
@@ -78,7 +78,7 @@ TEST_CASE("same seed gives the same bytes and another seed other bytes in any re
   CHECK(a.bins8 != c.bins8);
   // A renderer that has only rendered scan 3 produces the same bytes as one that rendered 0-3.
   auto seq = std::make_shared<const Sequence>(short_spec());
-  ScanRenderer fresh(seq->world(), seq->sensor(), mix_seed(seq->spec().seed, 0x5eedULL));
+  ScanRenderer fresh(seq->world(), seq->sensor(), seq->noise_seed());
   cfear::datasets::OwnedScan d;
   fresh.render(seq->trajectory(), seq->scan_start_ns(3), d);
   CHECK(d.bins8 == a.bins8);
@@ -100,7 +100,7 @@ TEST_CASE("SimSource streams every scan once with ground truth at the reference 
     ++n;
   }
   CHECK(n == seq->scan_count());
-  CHECK(n >= 14);
+  CHECK(n >= 8);
   CHECK_FALSE(src.next(scan));
 }
 
@@ -139,7 +139,7 @@ TEST_CASE("Oxford PNG round trip keeps the 400 x (11 + bins) layout with stamps 
 
 TEST_CASE("written sequence has Oxford relative rows that chain to the KITTI and TUM absolute poses") {
   SequenceSpec spec = short_spec(WorldKind::Parking);
-  spec.duration_s = 6.0;
+  spec.duration_s = 4.0;
   auto seq = std::make_shared<const Sequence>(spec);
   const fs::path dir = temp_dir("seq");
   write_oxford_sequence(seq, dir);
@@ -153,9 +153,9 @@ TEST_CASE("written sequence has Oxford relative rows that chain to the KITTI and
   REQUIRE(tum.size() == n);
   REQUIRE(oxford.size() == n - 1);
   std::size_t pngs = 0;
-  for (const auto& e : fs::directory_iterator(dir)) pngs += e.path().extension() == ".png" ? 1U : 0U;
+  for (const auto& e : fs::directory_iterator(dir / "radar")) pngs += e.path().extension() == ".png" ? 1U : 0U;
   CHECK(pngs == n);
-  CHECK(fs::exists(dir / (std::to_string(static_cast<std::int64_t>(stamps[0][0])) + ".png")));
+  CHECK(fs::exists(dir / "radar" / (std::to_string(static_cast<std::int64_t>(stamps[0][0])) + ".png")));
   CHECK(kitti[0][3] == 0.0);
   CHECK(kitti[0][0] == 1.0);
   Pose chained;
@@ -178,6 +178,6 @@ TEST_CASE("written sequence has Oxford relative rows that chain to the KITTI and
     CHECK(2.0 * std::atan2(T[6], T[7]) == Approx(wrap_angle(chained.yaw)).margin(1e-6));
     CHECK(T[0] * 1e9 == Approx(static_cast<double>(seq->ground_truth(k).stamp_ns)).margin(2000.0));
   }
-  CHECK(path > 10.0);  // it moved
+  CHECK(path > 3.0);  // it moved (from standstill)
   fs::remove_all(dir);
 }

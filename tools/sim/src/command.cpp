@@ -61,14 +61,15 @@ int run(const SimOptions& o) {
                  static_cast<double>(sequence->trajectory().end_ns() - sequence->trajectory().start_ns()) * 1e-9);
   }
   if (o.stats_scans > 0) {
-    SimSource source(sequence);
+    // Only the sampled scans are rendered (each scan renders independently of the others).
+    ScanRenderer renderer(sequence->world(), sequence->sensor(), sequence->noise_seed());
     datasets::OwnedScan scan;
     StatsAccumulator acc;
-    const std::size_t step = std::max<std::size_t>(1, sequence->scan_count() / o.stats_scans);
-    for (std::size_t k = 0, used = 0; used < o.stats_scans && source.next(scan); ++k) {
-      if (k % step != 0) continue;
+    const std::size_t n = sequence->scan_count();
+    const std::size_t used = std::min<std::size_t>(o.stats_scans, n);
+    for (std::size_t i = 0; i < used; ++i) {
+      renderer.render(sequence->trajectory(), sequence->scan_start_ns((i + 1) * n / (used + 1)), scan);
       acc.add(scan.bins8.data(), scan.azimuths, scan.bins, scan.bins);
-      ++used;
     }
     const IntensityStats sim = acc.result();
     if (o.compare.empty()) {

@@ -67,6 +67,7 @@ void write_oxford_png(const std::filesystem::path& file, const datasets::OwnedSc
 void write_oxford_sequence(const std::shared_ptr<const Sequence>& sequence, const std::filesystem::path& dir,
                            const std::function<void(const WriteProgress&)>& progress) {
   std::filesystem::create_directories(dir / "gt");
+  std::filesystem::create_directories(dir / "radar");
   SimSource source(sequence);
   datasets::OwnedScan scan;
   std::vector<std::int64_t> stamps_us;
@@ -75,7 +76,7 @@ void write_oxford_sequence(const std::shared_ptr<const Sequence>& sequence, cons
   const std::size_t total = source.size_hint();
   while (source.next(scan)) {
     const std::int64_t us = scan_file_stamp_us(scan);
-    write_oxford_png(dir / (std::to_string(us) + ".png"), scan);
+    write_oxford_png(dir / "radar" / (std::to_string(us) + ".png"), scan);
     timestamps << us << " 1\n";
     stamps_us.push_back(us);
     if (progress) progress({stamps_us.size(), total});

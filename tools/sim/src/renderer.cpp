@@ -116,7 +116,9 @@ void ScanRenderer::deposit(double range_m, double log_power) {
 void ScanRenderer::cast_with_vehicles(Vec2 o, Vec2 d, double max_range, double half_width) {
   index_.cast(o, d, max_range, half_width, scratch_);
   auto& hits = scratch_.hits;
-  const double blocked = hits.empty() || hits.back().transmission > 0.0 ? max_range : hits.back().t;
+  double through = 1.0;
+  for (const RayHit& h : hits) through *= h.transmission;
+  const double blocked = through >= kMinTransmission ? max_range : hits.back().t;
   bool added = false;
   for (const VehicleBox& v : vehicles_) {
     const Vec2 oc = v.centre - o;
@@ -132,8 +134,10 @@ void ScanRenderer::cast_with_vehicles(Vec2 o, Vec2 d, double max_range, double h
   }
   if (!added) return;
   std::sort(hits.begin(), hits.end(), [](const RayHit& a, const RayHit& b) { return a.t < b.t; });
+  double remaining = 1.0;
   for (std::size_t i = 0; i < hits.size(); ++i) {
-    if (hits[i].transmission <= 0.0) {
+    remaining *= hits[i].transmission;
+    if (remaining < kMinTransmission) {
       hits.resize(i + 1);
       break;
     }
@@ -207,7 +211,9 @@ void ScanRenderer::render_azimuth(const Pose& pose, double beam_angle, std::uint
     const bool centre = sr.main_lobe && std::abs(sr.offset_rad) < 0.5 * sr.step_rad;
     if (!centre || scratch_.hits.empty()) continue;
     const RayHit first = scratch_.hits.front();
-    if (scratch_.hits.back().transmission <= 0.0) occluded_from = scratch_.hits.back().t;
+    double through = 1.0;
+    for (const RayHit& h : scratch_.hits) through *= h.transmission;
+    if (through < kMinTransmission) occluded_from = scratch_.hits.back().t;
     const auto spec = static_cast<double>(first.material->specularity);
     if (spec < 0.3 || first.cos_incidence < 0.3 || first.coverage < 0.5) continue;
     // Multipath: the mirror image of whatever the specular surface reflects the beam onto.

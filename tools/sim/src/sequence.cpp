@@ -56,7 +56,7 @@ std::vector<StampedPose> Sequence::ground_truth() const {
 SimSource::SimSource(std::shared_ptr<const Sequence> sequence)
     : sequence_(std::move(sequence)),
       info_(sequence_->sensor().info),
-      renderer_(sequence_->world(), sequence_->sensor(), mix_seed(sequence_->spec().seed, 0x5eedULL)) {}
+      renderer_(sequence_->world(), sequence_->sensor(), sequence_->noise_seed()) {}
 
 bool SimSource::next(datasets::OwnedScan& out) {
   if (next_ >= sequence_->scan_count()) return false;

@@ -159,6 +159,13 @@ void WorldIndex::cast(Vec2 o, Vec2 d, double max_range, double half_width, RaySc
     }
     const double t_exit = std::min(tx, ty);
     if (nearest_opaque <= t_exit || t_exit > t1) break;
+    // Enough partly transmissive surfaces (rows of cars, hedges) block the ray as well as a
+    // wall: stop once less than kMinTransmission of the power gets through.
+    double through = 1.0;
+    for (const RayHit& h : hits) {
+      if (h.t <= t_exit) through *= h.transmission;
+    }
+    if (through < kMinTransmission) break;
     if (tx < ty) {
       cx += sx;
       tx += dtx;
@@ -170,8 +177,10 @@ void WorldIndex::cast(Vec2 o, Vec2 d, double max_range, double half_width, RaySc
     }
   }
   std::sort(hits.begin(), hits.end(), [](const RayHit& a, const RayHit& b) { return a.t < b.t; });
+  double through = 1.0;
   for (std::size_t i = 0; i < hits.size(); ++i) {
-    if (hits[i].transmission <= 0.0) {
+    through *= hits[i].transmission;
+    if (through < kMinTransmission) {
       hits.resize(i + 1);
       break;
     }

@@ -29,7 +29,7 @@ struct WriteProgress {
   std::size_t total = 0;
 };
 
-// Renders and writes a whole sequence into `dir`: <us>.png files, radar.timestamps,
+// Renders and writes a whole sequence into `dir` as Oxford lays it out: radar/<us>.png, radar.timestamps,
 // gt/radar_odometry.csv, gt/poses_kitti.txt, gt/poses_tum.txt and sequence.txt.
 void write_oxford_sequence(const std::shared_ptr<const Sequence>& sequence, const std::filesystem::path& dir,
                            const std::function<void(const WriteProgress&)>& progress = {});

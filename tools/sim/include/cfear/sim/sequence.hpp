@@ -8,6 +8,7 @@
 
 #include "cfear/datasets/radar_source.hpp"
 #include "cfear/sim/renderer.hpp"
+#include "cfear/sim/rng.hpp"
 #include "cfear/sim/sensor_model.hpp"
 #include "cfear/sim/trajectory.hpp"
 #include "cfear/sim/world.hpp"
@@ -42,6 +43,8 @@ class Sequence {
   const World& world() const noexcept { return world_; }
   const Trajectory& trajectory() const noexcept { return trajectory_; }
   const SensorModel& sensor() const noexcept { return sensor_; }
+  // Seed of the renderer's noise (every renderer of this sequence must use it).
+  std::uint64_t noise_seed() const noexcept { return mix_seed(spec_.seed, 0x5eedULL); }
 
   std::size_t scan_count() const noexcept { return scan_count_; }
   std::int64_t scan_start_ns(std::size_t k) const noexcept;

@@ -32,13 +32,16 @@ bool intersect(const Primitive& p, Vec2 origin, Vec2 dir, double half_width, Ray
 
 // How far a primitive can be widened (the index registers every primitive this much larger).
 constexpr double kMaxWidening = 1.2;
+// A ray ends where less than this fraction of its power is left (an opaque surface: 0).
+constexpr double kMinTransmission = 1e-3;
 
 class WorldIndex {
  public:
   explicit WorldIndex(const std::vector<Primitive>& primitives, double cell_m = 8.0);
 
   // Fills scratch.hits with the surfaces the ray meets, nearest first, ending with the first
-  // opaque one (or whatever lies within max_range). `dir` must be a unit vector.
+  // opaque one, or the one after which less than kMinTransmission of the power is left, or
+  // at max_range. `dir` must be a unit vector.
   void cast(Vec2 origin, Vec2 dir, double max_range, double half_width, RayScratch& scratch) const;
   RayScratch make_scratch() const { return RayScratch{std::vector<std::uint32_t>(prims_->size(), 0U), 0U, {}}; }
 

@@ -1,0 +1,71 @@
+// The estimator (cfear::core) on simulated sequences streamed through SimSource: end-to-end
+// check that simulator, ground truth and estimator share one convention. Label accuracy
+// (release build): each run renders ~150 CTS350-X scans.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+
+#include "cfear/config.hpp"
+#include "cfear/odometry.hpp"
+#include "cfear/sim/sequence.hpp"
+
+using namespace cfear::sim;
+
+namespace {
+struct Run {
+  double endpoint_error_m = 0.0;
+  double distance_m = 0.0;
+  int failures = 0;  // prediction-only or invalid scans
+};
+
+Run run(bool data_clockwise, bool estimator_clockwise) {
+  SequenceSpec spec;
+  spec.world = WorldKind::Urban;
+  spec.seed = 31;
+  spec.length_m = 250.0;
+  spec.sensor = "cts350x";
+  spec.clockwise = data_clockwise;
+  spec.moving_vehicles = 3;
+  auto seq = std::make_shared<const Sequence>(spec);
+  cfear::Config config = *cfear::preset("cfear-1", "cts350x");
+  config.sensor.clockwise = estimator_clockwise;
+  cfear::Odometry odometry(config);
+  SimSource source(seq);
+  cfear::datasets::OwnedScan scan;
+  Run r;
+  const Pose first = seq->ground_truth(0).pose;
+  Pose last_gt;
+  cfear::Pose2 last_est;
+  Pose previous = first;
+  std::size_t k = 0;
+  while (source.next(scan)) {
+    const cfear::Result& result = odometry.process(scan.view());
+    if (result.status == cfear::Status::PredictionOnly || result.status == cfear::Status::InvalidInput) ++r.failures;
+    const Pose gt = seq->ground_truth(k++).pose;
+    r.distance_m += std::hypot(gt.x - previous.x, gt.y - previous.y);
+    previous = gt;
+    last_gt = between(first, gt);
+    last_est = result.pose;
+  }
+  r.endpoint_error_m = std::hypot(last_est.x - last_gt.x, last_est.y - last_gt.y);
+  return r;
+}
+}  // namespace
+
+TEST_CASE("cfear-1 tracks a simulated urban drive to within 2 % of the distance") {
+  const Run r = run(false, false);
+  INFO("endpoint error " << r.endpoint_error_m << " m over " << r.distance_m << " m, failures " << r.failures);
+  CHECK(r.distance_m > 240.0);
+  CHECK(r.endpoint_error_m < 0.02 * r.distance_m);
+  CHECK(r.failures <= 2);
+}
+
+TEST_CASE("clockwise data is tracked with sensor.clockwise and mirrored without it") {
+  const Run right = run(true, true);
+  INFO("with the flag: " << right.endpoint_error_m << " m over " << right.distance_m << " m");
+  CHECK(right.endpoint_error_m < 0.02 * right.distance_m);
+  const Run wrong = run(true, false);
+  INFO("without the flag: " << wrong.endpoint_error_m << " m");
+  CHECK(wrong.endpoint_error_m > 0.1 * wrong.distance_m);
+}
