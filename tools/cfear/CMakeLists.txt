@@ -15,6 +15,13 @@ target_include_directories(cfear_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cfear_cli PUBLIC cfear::core cfear::datasets cfear::eval CLI11::CLI11)
 cfear_warnings(cfear_cli)
 
+# `cfear can-decode` (written with drivers/can) needs the CAN drivers and firmware_if.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can_decode_command.cpp AND TARGET cfear_can_drivers)
+  target_sources(cfear_cli PRIVATE can_decode_command.cpp)
+  target_link_libraries(cfear_cli PUBLIC cfear::can_drivers cfear::firmware_if)
+  target_compile_definitions(cfear_cli PUBLIC CFEAR_HAVE_CAN_DECODE=1)
+endif()
+
 add_executable(cfear main.cpp)
 target_link_libraries(cfear PRIVATE cfear_cli)
 if(TARGET cfear_sim)

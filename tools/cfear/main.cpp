@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   app.footer("Run 'cfear <command> --help' for the options of a command.");
   cfear::cli::add_replay_command(app);
   cfear::cli::add_eval_command(app);
+#ifdef CFEAR_HAVE_CAN_DECODE
+  cfear::cli::add_can_decode_command(app);
+#endif
 #ifdef CFEAR_HAVE_SIM
   cfear::sim::add_sim_command(app);
 #endif
