@@ -32,7 +32,7 @@ struct Event {
     e.a = a;
     e.b = b;
     const std::size_t n = text.size() < e.text.size() - 1 ? text.size() : e.text.size() - 1;
-    std::memcpy(e.text.data(), text.data(), n);
+    if (n > 0) std::memcpy(e.text.data(), text.data(), n);  // an empty view may hold nullptr
     e.text[n] = '\0';
     return e;
   }
