@@ -22,3 +22,12 @@ cfear_add_test(test_replay
 target_include_directories(test_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_replay PRIVATE CFEAR_CLI_PATH="$<TARGET_FILE:cfear>")
 add_dependencies(test_replay cfear)
+
+if(TARGET cfear_can_drivers)
+  cfear_add_test(test_can_decode
+    SOURCES test_can_decode.cpp
+    LIBS cfear::can_drivers
+    LABELS integration)
+  target_compile_definitions(test_can_decode PRIVATE CFEAR_CLI_PATH="$<TARGET_FILE:cfear>")
+  add_dependencies(test_can_decode cfear)
+endif()
