@@ -1,8 +1,5 @@
 // A minimal front end with only `serve` and `record`, so the capture tests can run the real
 // commands as child processes (signals, exit codes) without depending on the full `cfear` tool.
-// GCC 12 at -O2 reports a false -Wnull-dereference inside CLI11's inlined string splitting
-// (third-party code inlined into main); it is not about this file.
-#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
 
 #include "cfear/serve/command.hpp"
