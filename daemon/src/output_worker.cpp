@@ -127,9 +127,11 @@ class OutputWorker final : public Worker {
   void status_only(std::int64_t now) {
     cc::OdometrySet set;  // every value "not available"
     const RadarState radar = s_.counters.radar_state.load();
+    // Streaming but no scan for two cycles after scans flowed: the radar went quiet (lost).
+    const bool never_published = s_.counters.sets_published.load() == 0;
     set.state = radar == RadarState::Fault ? cc::State::Fault
-                : radar == RadarState::Streaming ? cc::State::Initialising
-                                                 : cc::State::RadarLost;
+                : radar == RadarState::Streaming && never_published ? cc::State::Initialising
+                                                                    : cc::State::RadarLost;
     send(set, wall_ns());
     bump(s_.counters.status_sets);
     last_state_ = set.state;
