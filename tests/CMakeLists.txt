@@ -32,13 +32,15 @@ function(cfear_add_test name)
     endif()
     add_dependencies(tests-${label} ${name})
   endforeach()
+  # catch_discover_tests forwards PROPERTIES unquoted: several labels need an escaped list.
+  string(REPLACE ";" "\\;" labels "${T_LABELS}")
   if(T_NO_DISCOVER)
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${T_TIMEOUT}
                          LABELS "${T_LABELS}")
   else()
     catch_discover_tests(${name} TEST_PREFIX "${name}: "
-      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${T_TIMEOUT} LABELS "${labels}")
   endif()
 endfunction()
 
