@@ -56,7 +56,8 @@ int run(const CanDecodeArgs& a) {
 
   std::string line;
   std::uint64_t lines = 0, unparsed = 0, poses = 0;
-  can::OdometrySet last{};
+  can::OdometrySet last{};       // newest set of any kind: its state and counters
+  can::OdometrySet last_pose{};  // newest set that carried a pose
   bool have_last = false;
   while (std::getline(in, line)) {
     ++lines;
@@ -69,6 +70,7 @@ int run(const CanDecodeArgs& a) {
     while (const auto set = consumer.take_set()) {
       if (out.is_open()) write_tum(out, *set);
       last = *set;
+      if (!std::isnan(set->x_m)) last_pose = *set;
       have_last = true;
       ++poses;
     }
@@ -85,9 +87,10 @@ int run(const CanDecodeArgs& a) {
               static_cast<unsigned long long>(s.sets_complete), static_cast<unsigned long long>(s.sets_incomplete),
               static_cast<unsigned long long>(s.sets_invalid));
   if (have_last) {
-    std::printf("last set: state %s, x %.3f m, y %.3f m, yaw %.2f deg, dropped scans %u, over budget %u\n",
-                can::to_string(last.state), last.x_m, last.y_m, last.yaw_rad * 180.0 / std::numbers::pi,
-                static_cast<unsigned>(last.dropped_scans), static_cast<unsigned>(last.over_budget_scans));
+    std::printf("last set: state %s, dropped scans %u, over budget %u; last pose x %.3f m, y %.3f m, yaw %.2f deg\n",
+                can::to_string(last.state), static_cast<unsigned>(last.dropped_scans),
+                static_cast<unsigned>(last.over_budget_scans), last_pose.x_m, last_pose.y_m,
+                last_pose.yaw_rad * 180.0 / std::numbers::pi);
   }
   // A log with frames but no clean set means the contract was broken somewhere: fail loudly.
   return s.frames > 0 && poses == 0 ? 2 : 0;
