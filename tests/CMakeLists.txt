@@ -44,7 +44,7 @@ function(cfear_add_test name)
   endif()
 endfunction()
 
-foreach(label concurrency fuzz)
+foreach(label concurrency fuzz accuracy hil)
   add_custom_target(tests-${label})
 endforeach()
 
