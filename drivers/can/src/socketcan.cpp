@@ -61,6 +61,14 @@ bool SocketCanSink::open_socket() noexcept {
     ::close(fd);
     return false;
   }
+  const int ifindex = ifr.ifr_ifindex;  // SIOCGIFFLAGS below reuses the union
+  // A socket binds to a downed interface without complaint; treat it as still down so the
+  // sink does not flap between "up again" and "went down" on every reopen attempt.
+  if (::ioctl(fd, SIOCGIFFLAGS, &ifr) < 0 || (ifr.ifr_flags & IFF_UP) == 0) {
+    error_ = "interface " + ifname_ + " is down";
+    ::close(fd);
+    return false;
+  }
   // Receive only error frames, not the bus traffic.
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) < 0) {
     error_ = std::string("CAN_RAW_FILTER: ") + std::strerror(errno);
@@ -76,7 +84,7 @@ bool SocketCanSink::open_socket() noexcept {
   }
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
-  addr.can_ifindex = ifr.ifr_ifindex;
+  addr.can_ifindex = ifindex;
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) < 0) {
     error_ = "bind " + ifname_ + ": " + std::strerror(errno);
     ::close(fd);
