@@ -51,6 +51,8 @@ sinks = ["candump:$work/can.log"]
 path = "$work/poses.txt"
 EOF
 "$cfeard" --check-config "$work/cfeard.toml" >"$work/check.log" 2>&1 || { cat "$work/check.log"; fail "test config rejected"; }
+# LeakSanitizer cannot run under ptrace: in a sanitizer build it would fail cfeard's exit.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 strace -f -qq -o "$work/trace" "$cfeard" --config "$work/cfeard.toml" >"$work/cfeard.log" 2>&1 &
 strace_pid=$!
 # Run until cfeard has published a few poses (the whole pipeline ran), at least SECONDS, at most
