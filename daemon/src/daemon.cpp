@@ -124,6 +124,10 @@ struct Daemon::Impl {
     if (config.realtime.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
       throw StartError(fmt::format("realtime.lock_memory: mlockall failed: {} (needs CAP_IPC_LOCK or "
                                    "LimitMEMLOCK=infinity in the unit)", std::strerror(errno)));
+    // Touch spdlog's registry before any worker can: the output thread logs directly, and the
+    // registry's lazy construction inside the (uninstrumented) shared library must happen-before
+    // the threads exist, or TSan sees the first log call race with it.
+    auto& log = *spdlog::default_logger();
     const std::int64_t t0 = mono_ns();
     for (Heartbeat* h : {&shared.rx_beat, &shared.odometry_beat, &shared.output_beat}) h->last_ns.store(t0);
     rx_thread = std::thread([this] { rx->run(); });
@@ -140,7 +144,6 @@ struct Daemon::Impl {
       throw;
     }
 
-    auto& log = *spdlog::default_logger();
     RateLimiter limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
     RateLimiter stall_limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
     const std::int64_t status_ns = static_cast<std::int64_t>(config.supervision.status_interval_ms) * 1'000'000;
