@@ -40,7 +40,16 @@ else()
 endif()
 
 # Run target executables (tests, catch_discover_tests' --list-test-names) under qemu-user.
+# The prefix (-L) must hold the same glibc the binaries were linked against: the dynamic
+# loader and libc.so are one build and share private interfaces. We link against the
+# multiarch libc6:arm64 in /usr/lib/aarch64-linux-gnu, whose loader is /lib/ld-linux-aarch64.so.1,
+# so the prefix is /. Pointing it at libc6-arm64-cross (/usr/aarch64-linux-gnu, an older glibc
+# build) mixes that loader with the multiarch libraries, and pthread_create then hangs.
 find_program(CFEAR_QEMU_AARCH64 NAMES qemu-aarch64-static qemu-aarch64)
 if(CFEAR_QEMU_AARCH64)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${CFEAR_QEMU_AARCH64} -L /usr/${CFEAR_TRIPLET})
+  if(EXISTS /lib/ld-linux-aarch64.so.1)
+    set(CMAKE_CROSSCOMPILING_EMULATOR ${CFEAR_QEMU_AARCH64} -L /)
+  else()
+    set(CMAKE_CROSSCOMPILING_EMULATOR ${CFEAR_QEMU_AARCH64} -L /usr/${CFEAR_TRIPLET})
+  endif()
 endif()

@@ -18,8 +18,11 @@ cfear_add_test(test_core_zero_alloc
 
 # Smoke run of the benchmark (bench/): runs, prints every stage, JSON parses. No timings checked.
 if(TARGET cfear_bench)
+  # A cmake -P script bypasses CMAKE_CROSSCOMPILING_EMULATOR, so it is handed over (as a
+  # '|'-separated list: a ';' would split the -D argument).
+  string(REPLACE ";" "|" bench_emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
   add_test(NAME cfear_bench_smoke
-           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:cfear_bench>
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:cfear_bench> "-DEMULATOR=${bench_emulator}"
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
   set_tests_properties(cfear_bench_smoke PROPERTIES LABELS unit TIMEOUT 120)
   if(TARGET tests-unit)

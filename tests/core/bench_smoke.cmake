@@ -1,6 +1,8 @@
 # Smoke run of cfear-bench: it must run, print its table and write JSON that parses.
 # No timing assertions (speed targets live in the benchmark itself).
-execute_process(COMMAND ${BENCH} --scans 3 --warmup 1 --json ${OUT}
+# EMULATOR: CMAKE_CROSSCOMPILING_EMULATOR of a cross build ('|'-separated), empty natively.
+string(REPLACE "|" ";" emulator "${EMULATOR}")
+execute_process(COMMAND ${emulator} ${BENCH} --scans 3 --warmup 1 --json ${OUT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cfear-bench failed (${rc}): ${err}")

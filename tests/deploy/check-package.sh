@@ -6,7 +6,8 @@
 #  1. cpack -G DEB makes exactly cfeard_<VERSION>_<DEB_ARCH>.deb
 #  2. dpkg-deb --contents: every file is in the layout (/usr/bin/cfeard, /usr/bin/cfear,
 #     /etc/cfeard/cfeard.toml, /lib/systemd/system/cfeard.service, /usr/share/cfeard/*,
-#     /usr/share/doc/cfeard/*), all of those are there, owned by root, binaries 0755; and
+#     /usr/share/doc/cfeard/*), all of those are there, owned by root, binaries 0755; the
+#     copyright file names one machine-readable licence (LICENSE's); and
 #     `DESTDIR=… cmake --install` produces the same files
 #  3. dpkg-deb --info: name, version, architecture; conffiles = the config; maintainer scripts
 #     present, executable and valid sh
@@ -61,6 +62,15 @@ while read -r mode owner _ _ _ path; do
   [ "$owner" = "root/root" ] || fail "$path owned by $owner"
 done <"$work/contents"
 ok "layout: $(grep -vc '/$' "$work/contents") files, $(grep -c '/$' "$work/contents") directories"
+# The copyright file grants a licence in machine-readable form, and it is the one in LICENSE.
+dpkg-deb --fsys-tarfile "$deb" | tar -xO ./usr/share/doc/cfeard/copyright >"$work/copyright" \
+  || fail "cannot read the packaged copyright file"
+licence=$(sed -n 's/^License: *//p' "$work/copyright" | sort -u)
+if [ "$licence" = "Apache-2.0" ] && grep -q "Apache License" "$src/LICENSE"; then
+  ok "copyright: License: $licence (machine-readable), matches LICENSE"
+else
+  fail "copyright: expected one licence, Apache-2.0, matching LICENSE; found '${licence}'"
+fi
 
 # `cmake --install` (staged with DESTDIR) lays out exactly what the package contains.
 DESTDIR="$work/stage" cmake --install "$build" --component cfeard >"$work/install.log" 2>&1 \
