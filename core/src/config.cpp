@@ -136,6 +136,8 @@ constexpr std::array kEntries{
         "registration.min_correspondences", "", "fewer: registration failed"),
     entry<&C::registration, &RegistrationParams::degenerate_eigenvalue>(
         "registration.degenerate_eigenvalue", "", "smaller information eigenvalue: status degraded"),
+    entry<&C::registration, &RegistrationParams::prior_weight>(
+        "registration.prior_weight", "", "weight of the constant-velocity prediction (0 = off)"),
     entry<&C::registration, &RegistrationParams::initial_search>(
         "registration.initial_search", "", "search initial offsets while the velocity is unknown"),
     entry<&C::keyframes, &KeyframeParams::window>("keyframes.window", "", "s: keyframes registered against"),
@@ -363,6 +365,7 @@ std::optional<std::string> validate(const Config& config) {
       double_in("registration.p2d_regularization", r.p2d_regularization, 0.0, 1.0e3, r.cost == Cost::P2D),
       uint_in("registration.min_correspondences", r.min_correspondences, 3, 1U << 24),
       double_in("registration.degenerate_eigenvalue", r.degenerate_eigenvalue, 0.0, 1.0e12, false),
+      double_in("registration.prior_weight", r.prior_weight, 0.0, 1.0e6, false),
       uint_in("keyframes.window", k.window, 1, 64),
       uint_in("motion.refine_passes", config.motion.refine_passes, 0, 10),
       double_in("keyframes.translation_m", k.translation_m, 0.0, 1.0e4, false),

@@ -154,7 +154,8 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
   const std::int64_t t_surface = now();
 
   const SE2 previous_pose = pose;
-  SE2 guess = pose * se2_exp(velocity, dt);
+  const SE2 prediction = pose * se2_exp(velocity, dt);  // constant velocity
+  SE2 guess = prediction;
   const RegistrationParams& rp = config.registration;
   if (keyframes.empty()) {
     // First scan (or first after reset): it becomes the first keyframe if it can.
@@ -184,7 +185,8 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
     }
     for (std::uint32_t pass = 0;; ++pass) {
       registration.set_target(keyframes, rp);
-      out = registration.align({surface.data(), m}, guess, rp);
+      // The prediction is a prior only once a velocity was measured; before that it is a guess.
+      out = registration.align({surface.data(), m}, guess, rp, velocity_known ? &prediction : nullptr);
       if (!out.converged || !(dt > 0.0) || pass >= config.motion.refine_passes || !config.motion.compensate) break;
       const Velocity2 measured = se2_log(previous_pose.inverse() * out.pose, dt);
       const bool redo_keyframe = first_provisional && keyframes.size() == 1;

@@ -147,13 +147,33 @@ double Registration::evaluate_any(std::span<const SurfacePoint> source, const SE
   return evaluate<PointToLine>(source, pose, params, h, g);
 }
 
+// The prior's lever arm: a yaw error of 0.1 rad costs as much as a 1 m translation error.
+constexpr double kPriorLeverArm_m = 10.0;
+
+double Registration::evaluate_total(std::span<const SurfacePoint> source, const SE2& pose,
+                                    const RegistrationParams& params, Eigen::Matrix3d& h,
+                                    Eigen::Vector3d& g) const noexcept {
+  double cost = evaluate_any(source, pose, params, h, g);
+  if (prior_ == nullptr || !(params.prior_weight > 0.0)) return cost;
+  // Residual (dx, dy, L dyaw) against the prediction, weight w: cost w |r|^2 / 2.
+  const double w = params.prior_weight;
+  const double l2 = kPriorLeverArm_m * kPriorLeverArm_m;
+  const Eigen::Vector3d d{pose.x - prior_->x, pose.y - prior_->y, wrap_angle(pose.yaw - prior_->yaw)};
+  cost += 0.5 * w * (d(0) * d(0) + d(1) * d(1) + l2 * d(2) * d(2));
+  h(0, 0) += w;
+  h(1, 1) += w;
+  h(2, 2) += w * l2;
+  g += w * Eigen::Vector3d{d(0), d(1), l2 * d(2)};
+  return cost;
+}
+
 SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, const RegistrationParams& params,
                         std::uint32_t& iterations) const noexcept {
   const bool lm = params.solver == Solver::LevenbergMarquardt;
   SE2 x = start;
   Eigen::Matrix3d h;
   Eigen::Vector3d g;
-  double cost = evaluate_any(source, x, params, h, g);
+  double cost = evaluate_total(source, x, params, h, g);
   double lambda = 1e-4;
   for (std::uint32_t it = 0; it < params.inner_iterations; ++it) {
     ++iterations;
@@ -164,7 +184,7 @@ SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, 
     const SE2 candidate{x.x + delta(0), x.y + delta(1), wrap_angle(x.yaw + delta(2))};
     Eigen::Matrix3d hc;
     Eigen::Vector3d gc;
-    const double cost_c = evaluate_any(source, candidate, params, hc, gc);
+    const double cost_c = evaluate_total(source, candidate, params, hc, gc);
     const bool small_step = delta.head<2>().norm() < 1e-6 && std::abs(delta(2)) < 1e-7;
     if (cost_c <= cost) {
       const double gain = cost - cost_c;
@@ -184,10 +204,15 @@ SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, 
 }
 
 RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, const SE2& guess,
-                                        const RegistrationParams& params) noexcept {
+                                        const RegistrationParams& params, const SE2* prior) noexcept {
   RegistrationOutcome out;
   out.pose = guess;
   if (keyframes_ == nullptr || keyframes_->empty() || source.empty()) return out;
+  prior_ = prior;
+  struct ClearPrior {
+    const SE2*& p;
+    ~ClearPrior() { p = nullptr; }
+  } clear_prior{prior_};
   SE2 x = guess;
   SE2 previous = guess;
   double previous_cost = std::numeric_limits<double>::infinity();
@@ -202,7 +227,7 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
     }
     ++out.outer_passes;
     const SE2 solved = solve(source, x, params, out.iterations);
-    const double cost = evaluate_any(source, solved, params, h, g);
+    const double cost = evaluate_total(source, solved, params, h, g);
     // Pass 0 uses the doubled radius, so its cost is not comparable with later passes.
     if (pass >= 2 && cost > previous_cost) {
       x = previous;  // re-association made it worse: revert
@@ -223,9 +248,10 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   out.correspondences = n;
   if (n < params.min_correspondences) return out;
   out.cost = evaluate_any(source, x, params, h, g);
-  out.information = h;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h, Eigen::EigenvaluesOnly);
-  out.min_information_eigenvalue = eig.eigenvalues()(0);
+  out.min_information_eigenvalue = eig.eigenvalues()(0);  // the data's own: degeneracy
+  evaluate_total(source, x, params, h, g);
+  out.information = h;
   const int dim = params.cost == Cost::P2L ? 1 : 2;
   const double residuals = static_cast<double>(n) * dim;
   const double scale = residuals > 3.0 ? out.cost / (residuals - 3.0) : 1.0;

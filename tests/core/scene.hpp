@@ -38,6 +38,19 @@ inline std::vector<Eigen::Vector2d> walls_and_poles() {
   return w;
 }
 
+// Points on two long straight parallel walls (a corridor along x, 11 m wide): they fix y and
+// yaw, and say nothing about x.
+inline std::vector<Eigen::Vector2d> corridor() {
+  std::vector<Eigen::Vector2d> w;
+  for (double x = -80.0; x <= 80.0; x += 0.1) {
+    for (const double y : {-5.5, 5.5}) {
+      w.emplace_back(x, y - 0.05);
+      w.emplace_back(x, y + 0.05);
+    }
+  }
+  return w;
+}
+
 inline std::vector<Point2> in_frame(const std::vector<Eigen::Vector2d>& world, const SE2& sensor) {
   std::vector<Point2> out;
   const SE2 inv = sensor.inverse();

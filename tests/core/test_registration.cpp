@@ -6,6 +6,8 @@
 #include <numbers>
 #include <vector>
 
+#include <Eigen/LU>
+
 #include "cfear/keyframes.hpp"
 #include "cfear/registration.hpp"
 #include "cfear/registration_policies.hpp"
@@ -128,6 +130,65 @@ TEST_CASE("robust losses keep the estimate with 30 % outliers", "[registration]"
   CHECK(none > 0.1);    // the outliers do pull a non-robust estimate away
   CHECK(huber < 0.5 * none);
   CHECK(cauchy < 0.02);
+}
+
+TEST_CASE("in a corridor the prior holds the unconstrained direction at the prediction", "[registration]") {
+  // Two straight walls: y and yaw are observed, x is not. The source is displaced by `truth`;
+  // the prediction is right in y and yaw but 0.7 m off in x (what a constant-velocity model
+  // gives), and the guess is off in y and yaw too.
+  const auto world = test::corridor();
+  SurfaceParams sp;
+  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
+  REQUIRE(target.size() > 50);
+  const SE2 truth{3.0, 0.3, 1.5 * kDeg};
+  const auto source = moved(target, truth);
+  const SE2 prediction{3.7, 0.3, 1.5 * kDeg};
+  const SE2 guess{3.7, 0.0, 0.0};
+  RegistrationParams rp;
+  Setup s;
+  s.keyframes.add(SE2{}, target);
+  s.reg.set_target(s.keyframes, rp);
+  const auto with = s.reg.align(source, guess, rp, &prediction);
+  REQUIRE(with.converged);
+  CHECK(std::abs(with.pose.y - truth.y) < 0.01);  // the walls still decide what they can
+  CHECK(std::abs(with.pose.yaw - truth.yaw) < 0.05 * kDeg);
+  CHECK(std::abs(with.pose.x - prediction.x) < 0.01);  // along the track: the prediction
+  // The data alone know nothing along x: degeneracy is reported from the data's information,
+  // while the information with the prior stays invertible and says x is the uncertain axis
+  // (the covariance is its inverse scaled by the residuals, which are zero here).
+  CHECK(with.min_information_eigenvalue < 1e-3 * with.information(1, 1));
+  const Eigen::Matrix3d spread = with.information.inverse();
+  CHECK(spread(0, 0) > 30.0 * spread(1, 1));
+  // From a guess that is off in x as well, the prior still brings x to the prediction;
+  // without it x stays wherever the solver started (the guess), 1.7 m from the prediction.
+  const SE2 guess_off_x{2.0, 0.0, 0.0};
+  const auto pulled = s.reg.align(source, guess_off_x, rp, &prediction);
+  REQUIRE(pulled.converged);
+  CHECK(std::abs(pulled.pose.x - prediction.x) < 0.01);
+  RegistrationParams off = rp;
+  off.prior_weight = 0.0;
+  const auto free = s.reg.align(source, guess_off_x, off, &prediction);
+  REQUIRE(free.converged);
+  CHECK(std::abs(free.pose.x - prediction.x) > 1.0);
+  CHECK(std::abs(free.pose.y - truth.y) < 0.01);
+}
+
+TEST_CASE("the prior barely moves a well-constrained registration", "[registration]") {
+  const auto world = test::walls_and_poles();
+  SurfaceParams sp;
+  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
+  const SE2 truth{1.3, -0.4, 3.0 * kDeg};
+  const auto source = moved(target, truth);
+  const SE2 prediction{1.6, -0.2, 2.0 * kDeg};  // a poor prediction: 0.36 m and 1 deg off
+  RegistrationParams rp;
+  Setup s;
+  s.keyframes.add(SE2{}, target);
+  s.reg.set_target(s.keyframes, rp);
+  const auto out = s.reg.align(source, SE2{}, rp, &prediction);
+  REQUIRE(out.converged);
+  CHECK(std::abs(out.pose.x - truth.x) < 0.01);
+  CHECK(std::abs(out.pose.y - truth.y) < 0.01);
+  CHECK(std::abs(out.pose.yaw - truth.yaw) < 0.05 * kDeg);
 }
 
 TEST_CASE("registration fails cleanly without support", "[registration]") {

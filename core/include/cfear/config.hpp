@@ -67,6 +67,12 @@ struct RegistrationParams {
   double p2d_regularization = 0.1;         // P2D: target covariance (reg*I + R S R^T)
   std::uint32_t min_correspondences = 10;  // fewer: registration failed, prediction only
   double degenerate_eigenvalue = 1.0;      // smaller min eigenvalue of J^T W J: Status::Degraded
+  // Weight of the constant-velocity prediction in the registration cost: a pose 1 m (or, at
+  // the 10 m lever arm, 0.1 rad) from the prediction costs as much as this many unit-weight
+  // correspondences 1 m off their lines. Well-constrained directions are fixed by hundreds of
+  // correspondences and barely feel it; a direction the scene does not constrain (a corridor's
+  // along-track axis) stays at the prediction instead of drifting. 0: off.
+  double prior_weight = 1.0;
   // With no velocity yet (first scans after start/reset), try a few forward/backward and yaw
   // offsets as initial guesses so that a start at speed still converges.
   bool initial_search = true;

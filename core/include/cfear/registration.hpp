@@ -44,8 +44,12 @@ class Registration {
   // Rebuilds the neighbour grid when the keyframes changed (cheap no-op otherwise).
   void set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept;
 
+  // `prior`: the constant-velocity prediction, weighted by params.prior_weight in the cost
+  // (nullptr: no prior, e.g. while the velocity is unknown). The reported
+  // min_information_eigenvalue is the data's alone, so degeneracy stays visible; the
+  // covariance includes the prior.
   RegistrationOutcome align(std::span<const SurfacePoint> source, const SE2& guess,
-                            const RegistrationParams& params) noexcept;
+                            const RegistrationParams& params, const SE2* prior = nullptr) noexcept;
 
   // Coarse search for a start when no velocity is known: offsets along x (-5 .. 10 m) and
   // in yaw (-10 .. 10 deg) around `guess`; returns the one with the most support.
@@ -65,9 +69,14 @@ class Registration {
                   Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
   double evaluate_any(std::span<const SurfacePoint> source, const SE2& pose,
                       const RegistrationParams& params, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  // Data cost plus the prior's (when prior_ is set), with its H and g.
+  double evaluate_total(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
+                        Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
   // One least-squares solve with fixed correspondences, from `pose`.
   SE2 solve(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
             std::uint32_t& iterations) const noexcept;
+
+  const SE2* prior_ = nullptr;  // set for the duration of align()
 
   const KeyframeWindow* keyframes_ = nullptr;
   std::uint64_t target_version_ = ~0ULL;

@@ -137,6 +137,48 @@ void open_road_side(std::vector<Primitive>& out, Rng& rng, const RoadFrame& f, c
   }
 }
 
+// A road tunnel: smooth walls along the whole route, so the walls constrain only the
+// cross-track position and the heading; along the track there are only the sparse fixtures a
+// real tunnel has (emergency niches about every 150 m, alternating sides, and a wall-mounted
+// cabinet or sign about every 60 m). Most of a scan therefore says nothing about along-track
+// motion: the world tests an estimator's handling of a nearly degenerate corridor.
+void tunnel_side(std::vector<Primitive>& out, Rng& rng, const RoadFrame& f, const RouteClearance& clear,
+                 double len, double side) {
+  constexpr double kWall = 5.5, kNicheDepth = 1.2, kNicheLength = 2.5, kStep = 4.0;
+  std::vector<double> niches;  // start arc lengths on this side
+  for (double s = (side > 0 ? 40.0 : 115.0) + rng.uniform(-10.0, 10.0); s + kNicheLength < len;
+       s += 150.0 + rng.uniform(-15.0, 15.0))
+    niches.push_back(s);
+  const auto in_niche = [&](double a, double b) {
+    for (const double n : niches)
+      if (b > n && a < n + kNicheLength) return true;
+    return false;
+  };
+  for (double s = 0.0; s < len; s += kStep) {  // the wall, open where a niche is
+    const double e = std::min(s + kStep, len);
+    if (!in_niche(s, e)) {
+      road_polyline(out, f, clear, s, e, side * kWall, kStep, materials::concrete_wall);
+      continue;
+    }
+    for (const double n : niches) {  // the wall up to and after the niche
+      if (s < n && n < e) road_polyline(out, f, clear, s, n, side * kWall, kStep, materials::concrete_wall);
+      if (s < n + kNicheLength && n + kNicheLength < e)
+        road_polyline(out, f, clear, n + kNicheLength, e, side * kWall, kStep, materials::concrete_wall);
+    }
+  }
+  for (const double n : niches) {  // the recess: two side faces and the back
+    const double back = side * (kWall + kNicheDepth);
+    add_segment(out, f.at(n, side * kWall), f.at(n, back), materials::concrete_wall);
+    add_segment(out, f.at(n + kNicheLength, back), f.at(n + kNicheLength, side * kWall), materials::concrete_wall);
+    road_polyline(out, f, clear, n, n + kNicheLength, back, kNicheLength, materials::concrete_wall);
+  }
+  for (double s = rng.uniform(0.0, 60.0); s < len; s += 60.0 + rng.uniform(-10.0, 10.0)) {  // cabinets, signs
+    if (in_niche(s - 1.0, s + 1.0)) continue;
+    const Vec2 c = f.at(s, side * (kWall - 0.25));
+    if (clear.clear(c, 4.0)) add_circle(out, c, 0.2, materials::sign);
+  }
+}
+
 }  // namespace
 
 void build_road_world(World& world, Rng& rng, const WorldOptions& options) {
@@ -156,9 +198,8 @@ void build_road_world(World& world, Rng& rng, const WorldOptions& options) {
       open_road_side(out, rng, frame, clear, len, -1.0);
       break;
     default:
-      // Smooth walls along the whole route: nothing along the track to register against.
-      road_polyline(out, frame, clear, 0.0, len, 5.5, 4.0, materials::concrete_wall);
-      road_polyline(out, frame, clear, 0.0, len, -5.5, 4.0, materials::concrete_wall);
+      tunnel_side(out, rng, frame, clear, len, 1.0);
+      tunnel_side(out, rng, frame, clear, len, -1.0);
       break;
   }
 }
