@@ -256,7 +256,7 @@ std::optional<std::string> get_parameter(const Config& config, std::string_view 
 // ---- presets ------------------------------------------------------------------------
 
 namespace {
-constexpr std::array<std::string_view, 3> kPresetNames{"cfear-1", "cfear-2", "cfear-3"};
+constexpr std::array<std::string_view, 4> kPresetNames{"cfeard", "cfear-1", "cfear-2", "cfear-3"};
 }
 
 std::span<const std::string_view> preset_names() noexcept { return kPresetNames; }
@@ -269,10 +269,22 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
   c.surface.downsample_factor = 1.0;
   c.registration.loss = Loss::Huber;
   c.registration.loss_scale = 0.1;
+  c.registration.prior_weight = 0.0;  // the papers' cost has no motion prior
   c.registration.weighting = Weighting::Similarity;
   c.keyframes.translation_m = 1.5;
   c.keyframes.rotation_deg = 5.0;
-  if (name == "cfear-1") {
+  if (name == "cfeard") {
+    // Ours: CFEAR-2 with a redescending (Cauchy) loss, which discounts moving vehicles and
+    // other gross outliers instead of letting them pull linearly, and the constant-velocity
+    // prior for directions the scene does not constrain (docs/accuracy.md has the evidence).
+    c.registration.cost = Cost::P2L;
+    c.registration.loss = Loss::Cauchy;
+    c.registration.prior_weight = 1.0;
+    c.keyframes.window = 3;
+    c.surface.resolution_m = 3.5;
+    c.filter.k = 12;
+    c.surface.intensity_weighting = false;
+  } else if (name == "cfear-1") {
     c.registration.cost = Cost::P2L;
     c.keyframes.window = 1;
     c.surface.resolution_m = 3.5;

@@ -5,7 +5,7 @@
 //     written (cfeard's own measurement, reported over STATUS=; also an outside estimate from
 //     the send time of the last azimuth to the candump line stamp);
 //   - cfeard's CPU use (utime+stime from /proc over the streaming window) and peak RSS (VmHWM).
-// Usage: cfeard_latency_bench <path-to-cfeard> [seconds=60] [preset=cfear-1]
+// Usage: cfeard_latency_bench <path-to-cfeard> [seconds=60] [preset=cfeard]
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -60,12 +60,12 @@ double percentile(std::vector<double> v, double p) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s <cfeard> [seconds=60] [preset=cfear-1]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s <cfeard> [seconds=60] [preset=cfeard]\n", argv[0]);
     return 2;
   }
   const std::string cfeard = argv[1];
   const int seconds = argc > 2 ? std::atoi(argv[2]) : 60;
-  const std::string preset = argc > 3 ? argv[3] : "cfear-1";
+  const std::string preset = argc > 3 ? argv[3] : "cfeard";
   const std::uint32_t scans = static_cast<std::uint32_t>(seconds * 4);
 
   SyntheticWorld w;

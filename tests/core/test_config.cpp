@@ -35,6 +35,7 @@ TEST_CASE("presets equal the published configurations", "[config]") {
     CHECK(c.surface.downsample_factor == 1.0);
     CHECK(c.registration.loss == Loss::Huber);
     CHECK(c.registration.loss_scale == 0.1);
+    CHECK(c.registration.prior_weight == 0.0);  // the papers' cost: no motion prior
     CHECK(c.registration.weighting == Weighting::Similarity);
     CHECK(c.keyframes.translation_m == 1.5);
     CHECK(c.keyframes.rotation_deg == 5.0);
@@ -48,9 +49,35 @@ TEST_CASE("presets equal the published configurations", "[config]") {
   CHECK(m->filter.k == 40);
   CHECK_FALSE(preset("cfear-9"));
   CHECK_FALSE(preset("cfear-1", "velodyne"));
-  CHECK(preset_names().size() == 3);
+  CHECK(preset_names().size() == 4);
   for (const auto name : preset_names()) CHECK(preset(name));
   CHECK_FALSE(validate(Config{}));
+}
+
+TEST_CASE("the cfeard preset is CFEAR-2 with a Cauchy loss and the motion prior, and the default", "[config]") {
+  const auto ours = preset("cfeard");
+  const auto c2 = preset("cfear-2");
+  REQUIRE(ours);
+  REQUIRE(c2);
+  CHECK(preset_names().front() == "cfeard");
+  CHECK(ours->registration.loss == Loss::Cauchy);
+  CHECK(ours->registration.loss_scale == 0.1);
+  CHECK(ours->registration.prior_weight == 1.0);
+  // Everything else is CFEAR-2's.
+  Config same = *ours;
+  same.registration.loss = c2->registration.loss;
+  same.registration.prior_weight = c2->registration.prior_weight;
+  for (const ParamInfo& p : parameters()) {
+    INFO(p.name);
+    CHECK(get_parameter(same, p.name) == get_parameter(*c2, p.name));
+  }
+  // A default-constructed Config is the cfeard estimator (capacities and range gate aside).
+  const Config plain{};
+  for (const ParamInfo& p : parameters()) {
+    if (p.name.starts_with("capacity.") || p.name == "filter.max_range_m") continue;
+    INFO(p.name);
+    CHECK(get_parameter(plain, p.name) == get_parameter(*ours, p.name));
+  }
 }
 
 TEST_CASE("every table entry round-trips through set and get", "[config]") {

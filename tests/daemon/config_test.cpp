@@ -32,7 +32,7 @@ TEST_CASE("empty file gives the built-in defaults") {
   const auto d = cfear::daemon::default_config();
   CHECK(c.radar.port == 6317);
   CHECK(c.radar.silence_timeout_ms == 1000);
-  CHECK(c.estimator.preset == "cfear-1");
+  CHECK(c.estimator.preset == "cfeard");
   CHECK(c.gpio.enabled == false);
   CHECK(c.realtime.priority == 0);
   CHECK(c.realtime.lock_memory == false);

@@ -36,7 +36,7 @@ struct SourceOptions {
 struct ReplayOptions {
   SourceOptions source;
   std::filesystem::path out_dir;
-  std::string preset = "cfear-1";
+  std::string preset = "cfeard";
   std::optional<std::string> sensor_preset;        // "cts350x" / "cir204"; unset: by dataset
   std::optional<bool> clockwise;                   // unset: the dataset's own direction
   std::vector<std::string> sets;                   // "key=value", applied last, in order

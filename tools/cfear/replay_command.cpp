@@ -68,7 +68,7 @@ void add_replay_command(CLI::App& app) {
   group->require_option(0, 1);
 
   cmd->add_option("--out", options->out_dir, "Output folder (created if missing)");
-  cmd->add_option("--preset", options->preset, "Estimator preset: cfear-1, cfear-2, cfear-3")->capture_default_str();
+  cmd->add_option("--preset", options->preset, "Estimator preset: cfeard (ours), cfear-1, cfear-2, cfear-3 (published)")->capture_default_str();
   cmd->add_option_function<std::string>("--sensor", [options](const std::string& s) { options->sensor_preset = s; },
                                         "Sensor preset: cts350x or cir204 (default: from the dataset)");
   cmd->add_option_function<bool>("--clockwise", [options](bool cw) { options->clockwise = cw; },

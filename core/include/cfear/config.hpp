@@ -54,7 +54,7 @@ struct SurfaceParams {
 
 struct RegistrationParams {
   Cost cost = Cost::P2L;
-  Loss loss = Loss::Huber;
+  Loss loss = Loss::Cauchy;
   double loss_scale = 0.1;                 // Huber delta / Cauchy c
   double association_radius_m = 2.0;       // doubled on the first outer pass
   double normal_agreement_deg = 30.0;      // max angle between associated normals
@@ -94,8 +94,11 @@ struct Config {
   KeyframeParams keyframes;
 };
 
-// Published configurations. Names: "cfear-1", "cfear-2", "cfear-3"; sensors: "cts350x"
-// (Oxford, 0.0438 m, 3768 bins), "cir204" (MulRan/Boreas, z_min 70). nullopt for an unknown name.
+// Named configurations: "cfeard" (ours, the default: CFEAR-2 + Cauchy loss + motion prior) and
+// the published "cfear-1", "cfear-2", "cfear-3" (Huber loss, no prior, as in the papers);
+// sensors: "cts350x" (Oxford, 0.0438 m, 3768 bins), "cir204" (MulRan/Boreas, z_min 70).
+// nullopt for an unknown name. A default-constructed Config equals preset("cfeard") apart
+// from the sensor-specific capacities and range gate.
 std::optional<Config> preset(std::string_view name, std::string_view sensor = "cts350x");
 std::span<const std::string_view> preset_names() noexcept;
 

@@ -33,7 +33,7 @@ struct AssemblyConfig {
 };
 
 struct EstimatorConfig {
-  std::string preset = "cfear-1";
+  std::string preset = "cfeard";
   std::string sensor = "cts350x";
   cfear::Config core;                // preset, then every [estimator.*] key applied on top
 };
