@@ -138,6 +138,8 @@ constexpr std::array kEntries{
         "registration.degenerate_eigenvalue", "", "smaller information eigenvalue: status degraded"),
     entry<&C::registration, &RegistrationParams::prior_weight>(
         "registration.prior_weight", "", "weight of the constant-velocity prediction (0 = off)"),
+    entry<&C::registration, &RegistrationParams::lock_information>(
+        "registration.lock_information", "", "less data information: motion held at the prediction (0 = off)"),
     entry<&C::registration, &RegistrationParams::initial_search>(
         "registration.initial_search", "", "search initial offsets while the velocity is unknown"),
     entry<&C::keyframes, &KeyframeParams::window>("keyframes.window", "", "s: keyframes registered against"),
@@ -270,6 +272,7 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
   c.registration.loss = Loss::Huber;
   c.registration.loss_scale = 0.1;
   c.registration.prior_weight = 0.0;  // the papers' cost has no motion prior
+  c.registration.lock_information = 0.0;
   c.registration.weighting = Weighting::Similarity;
   c.keyframes.translation_m = 1.5;
   c.keyframes.rotation_deg = 5.0;
@@ -280,6 +283,7 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.cost = Cost::P2L;
     c.registration.loss = Loss::Cauchy;
     c.registration.prior_weight = 1.0;
+    c.registration.lock_information = 1.0;
     c.keyframes.window = 3;
     c.surface.resolution_m = 3.5;
     c.filter.k = 12;
@@ -378,6 +382,7 @@ std::optional<std::string> validate(const Config& config) {
       uint_in("registration.min_correspondences", r.min_correspondences, 3, 1U << 24),
       double_in("registration.degenerate_eigenvalue", r.degenerate_eigenvalue, 0.0, 1.0e12, false),
       double_in("registration.prior_weight", r.prior_weight, 0.0, 1.0e6, false),
+      double_in("registration.lock_information", r.lock_information, 0.0, 1.0e6, false),
       uint_in("keyframes.window", k.window, 1, 64),
       uint_in("motion.refine_passes", config.motion.refine_passes, 0, 10),
       double_in("keyframes.translation_m", k.translation_m, 0.0, 1.0e4, false),

@@ -167,6 +167,25 @@ double Registration::evaluate_total(std::span<const SurfacePoint> source, const 
   return cost;
 }
 
+std::uint32_t Registration::lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
+                                           SE2& x) const noexcept {
+  // Work in (x, y, L yaw), where the three axes have the same unit, so that eigenvalues of
+  // the information compare across translation and rotation.
+  const Eigen::Vector3d s{1.0, 1.0, kPriorLeverArm_m};
+  const Eigen::Matrix3d scaled = s.cwiseInverse().asDiagonal() * data_information * s.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scaled);
+  Eigen::Vector3d d{x.x - prior_->x, x.y - prior_->y, kPriorLeverArm_m * wrap_angle(x.yaw - prior_->yaw)};
+  std::uint32_t locked = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (eig.eigenvalues()(i) >= min_information) continue;
+    const Eigen::Vector3d v = eig.eigenvectors().col(i);
+    d -= v.dot(d) * v;  // no step along a direction the data do not see
+    ++locked;
+  }
+  if (locked > 0) x = SE2{prior_->x + d(0), prior_->y + d(1), wrap_angle(prior_->yaw + d(2) / kPriorLeverArm_m)};
+  return locked;
+}
+
 SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, const RegistrationParams& params,
                         std::uint32_t& iterations) const noexcept {
   const bool lm = params.solver == Solver::LevenbergMarquardt;
@@ -250,6 +269,13 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   out.cost = evaluate_any(source, x, params, h, g);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h, Eigen::EigenvaluesOnly);
   out.min_information_eigenvalue = eig.eigenvalues()(0);  // the data's own: degeneracy
+  if (prior_ != nullptr && params.lock_information > 0.0) {
+    out.locked_directions = lock_degenerate(h, params.lock_information, x);
+    if (out.locked_directions > 0) {
+      out.pose = x;
+      out.cost = evaluate_any(source, x, params, h, g);
+    }
+  }
   evaluate_total(source, x, params, h, g);
   out.information = h;
   const int dim = params.cost == Cost::P2L ? 1 : 2;

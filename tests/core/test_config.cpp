@@ -36,6 +36,7 @@ TEST_CASE("presets equal the published configurations", "[config]") {
     CHECK(c.registration.loss == Loss::Huber);
     CHECK(c.registration.loss_scale == 0.1);
     CHECK(c.registration.prior_weight == 0.0);  // the papers' cost: no motion prior
+    CHECK(c.registration.lock_information == 0.0);
     CHECK(c.registration.weighting == Weighting::Similarity);
     CHECK(c.keyframes.translation_m == 1.5);
     CHECK(c.keyframes.rotation_deg == 5.0);
@@ -63,10 +64,12 @@ TEST_CASE("the cfeard preset is CFEAR-2 with a Cauchy loss and the motion prior,
   CHECK(ours->registration.loss == Loss::Cauchy);
   CHECK(ours->registration.loss_scale == 0.1);
   CHECK(ours->registration.prior_weight == 1.0);
+  CHECK(ours->registration.lock_information == 1.0);
   // Everything else is CFEAR-2's.
   Config same = *ours;
   same.registration.loss = c2->registration.loss;
   same.registration.prior_weight = c2->registration.prior_weight;
+  same.registration.lock_information = c2->registration.lock_information;
   for (const ParamInfo& p : parameters()) {
     INFO(p.name);
     CHECK(get_parameter(same, p.name) == get_parameter(*c2, p.name));

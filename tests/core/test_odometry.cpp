@@ -105,3 +105,37 @@ TEST_CASE("odometry reset keeps the pose continuous and re-initialises", "[odome
     if (i > 6) CHECK((r.status == Status::Ok || r.status == Status::Degraded));
   }
 }
+
+TEST_CASE("down a featureless corridor the motion prior dead-reckons along the track", "[odometry]") {
+  // Two straight walls 11 m apart; poles only over the first 30 m, so once they are out of
+  // range (87.6 m here) nothing constrains the along-track motion. 10 m/s, straight, 20 s.
+  synth::World corridor;
+  corridor.segments.push_back({Eigen::Vector2d(-100.0, 5.5), Eigen::Vector2d(400.0, 5.5), 90.0});
+  corridor.segments.push_back({Eigen::Vector2d(-100.0, -5.5), Eigen::Vector2d(400.0, -5.5), 90.0});
+  for (double x = 2.0; x <= 30.0; x += 7.0) {
+    corridor.poles.push_back({Eigen::Vector2d(x, 4.0), 0.2, 90.0});
+    corridor.poles.push_back({Eigen::Vector2d(x + 3.5, -4.0), 0.2, 90.0});
+  }
+  const synth::Trajectory traj({{20.0, 10.0, 0.0}});
+  const auto drive = [&](const Config& config) { return test::run_drive(config, traj, corridor, test_spec(), 80); };
+  Config with = *preset("cfeard");
+  Config without = with;  // the published estimators' behaviour
+  without.registration.prior_weight = 0.0;
+  without.registration.lock_information = 0.0;
+  const auto a = drive(with);
+  const auto b = drive(without);
+  const double e_with = std::abs(a.estimate.back().x - a.truth.back().x);
+  const double e_without = std::abs(b.estimate.back().x - b.truth.back().x);
+  INFO("along-track error after " << a.path_length << " m: with the prior " << e_with << " m, without "
+                                  << e_without << " m; cross-track " << a.estimate.back().y - a.truth.back().y
+                                  << " m, yaw " << a.final_yaw_error_deg << " deg");
+  CHECK(not_tracking(a) == 0);
+  CHECK(a.path_length > 190.0);
+  // Without the prior the scans, whose sensor-attached artefacts look alike from scan to
+  // scan, pull the along-track motion toward standing still.
+  CHECK(e_without > 0.25 * a.path_length);
+  CHECK(e_with < 0.02 * a.path_length);
+  // Cross-track position and heading come from the walls (integrated, so they drift slowly).
+  CHECK(std::abs(a.estimate.back().y - a.truth.back().y) < 0.01 * a.path_length);
+  CHECK(a.final_yaw_error_deg < 1.0);
+}

@@ -167,6 +167,7 @@ TEST_CASE("in a corridor the prior holds the unconstrained direction at the pred
   CHECK(std::abs(pulled.pose.x - prediction.x) < 0.01);
   RegistrationParams off = rp;
   off.prior_weight = 0.0;
+  off.lock_information = 0.0;
   const auto free = s.reg.align(source, guess_off_x, off, &prediction);
   REQUIRE(free.converged);
   CHECK(std::abs(free.pose.x - prediction.x) > 1.0);

@@ -35,6 +35,7 @@ struct RegistrationOutcome {
   std::uint32_t correspondences = 0;
   std::uint32_t iterations = 0;
   std::uint32_t outer_passes = 0;
+  std::uint32_t locked_directions = 0;  // held at the prior: the data did not constrain them
 };
 
 class Registration {
@@ -72,6 +73,10 @@ class Registration {
   // Data cost plus the prior's (when prior_ is set), with its H and g.
   double evaluate_total(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
                         Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  // Moves `x` back to the prior along every direction whose data information (in x, y and
+  // lever-arm-scaled yaw) is below `min_information`; returns how many directions that was.
+  std::uint32_t lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
+                                SE2& x) const noexcept;
   // One least-squares solve with fixed correspondences, from `pose`.
   SE2 solve(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
             std::uint32_t& iterations) const noexcept;
