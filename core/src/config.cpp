@@ -20,7 +20,7 @@ auto& field(Config& c) noexcept {
   return (c.*Group).*Member;
 }
 
-constexpr std::array<std::string_view, 3> kCostChoices{"p2l", "p2p", "p2d"};
+constexpr std::array<std::string_view, 4> kCostChoices{"p2l", "p2p", "p2d", "hybrid"};
 constexpr std::array<std::string_view, 3> kLossChoices{"none", "huber", "cauchy"};
 constexpr std::array<std::string_view, 2> kWeightingChoices{"uniform", "similarity"};
 constexpr std::array<std::string_view, 2> kSolverChoices{"gauss-newton", "levenberg-marquardt"};
@@ -109,7 +109,7 @@ constexpr std::array kEntries{
     entry<&C::surface, &SurfaceParams::min_determinant>("surface.min_determinant", "m^4",
                                                         "covariance determinant must exceed this"),
     entry<&C::registration, &RegistrationParams::cost>("registration.cost", "",
-                                                       "point-to-line, point-to-point or point-to-distribution",
+                                                       "point-to-line, -point, -distribution, or hybrid (P2D, P2L for lines)",
                                                        kCostChoices),
     entry<&C::registration, &RegistrationParams::loss>("registration.loss", "", "robust loss", kLossChoices),
     entry<&C::registration, &RegistrationParams::loss_scale>("registration.loss_scale", "",
@@ -132,6 +132,8 @@ constexpr std::array kEntries{
         "registration.min_relative_improvement", "", "stop when a pass improves the cost less"),
     entry<&C::registration, &RegistrationParams::p2d_regularization>("registration.p2d_regularization", "m^2",
                                                                      "P2D: added to the target covariance"),
+    entry<&C::registration, &RegistrationParams::line_condition>(
+        "registration.line_condition", "", "hybrid: more elongated targets are lines (P2L)"),
     entry<&C::registration, &RegistrationParams::min_correspondences>(
         "registration.min_correspondences", "", "fewer: registration failed"),
     entry<&C::registration, &RegistrationParams::degenerate_eigenvalue>(
@@ -273,21 +275,28 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
   c.registration.loss_scale = 0.1;
   c.registration.prior_weight = 0.0;  // the papers' cost has no motion prior
   c.registration.lock_information = 0.0;
+  c.registration.association_radius_m = 2.0;
   c.registration.weighting = Weighting::Similarity;
   c.keyframes.translation_m = 1.5;
   c.keyframes.rotation_deg = 5.0;
   if (name == "cfeard") {
-    // Ours: CFEAR-2 with a redescending (Cauchy) loss, which discounts moving vehicles and
-    // other gross outliers instead of letting them pull linearly, and the constant-velocity
-    // prior for directions the scene does not constrain (docs/accuracy.md has the evidence).
-    c.registration.cost = Cost::P2L;
+    // Ours, chosen on the accuracy suite (docs/accuracy.md): CFEAR-3's denser front end
+    // (k = 40, r = 3 m, intensity-weighted surfaces, 4 keyframes) with the hybrid cost:
+    // point-to-distribution for blob-like surfaces (open roads are mostly posts and trees),
+    // point-to-line for line-like ones (P2D's along-wall term only follows the sensor-fixed
+    // grid, which makes a featureless corridor look like standing still); a redescending (Cauchy) loss, which discounts moving vehicles
+    // instead of letting them pull linearly; a 3 m association radius, so the first pass
+    // still finds partners at the onset of a 40 deg/s turn; and the motion prior and lock for
+    // directions the scene does not constrain.
+    c.registration.cost = Cost::Hybrid;
     c.registration.loss = Loss::Cauchy;
+    c.registration.association_radius_m = 3.0;
     c.registration.prior_weight = 1.0;
     c.registration.lock_information = 1.0;
-    c.keyframes.window = 3;
-    c.surface.resolution_m = 3.5;
-    c.filter.k = 12;
-    c.surface.intensity_weighting = false;
+    c.keyframes.window = 4;
+    c.surface.resolution_m = 3.0;
+    c.filter.k = 40;
+    c.surface.intensity_weighting = true;
   } else if (name == "cfear-1") {
     c.registration.cost = Cost::P2L;
     c.keyframes.window = 1;
@@ -378,7 +387,9 @@ std::optional<std::string> validate(const Config& config) {
       uint_in("registration.min_outer_passes", r.min_outer_passes, 1, 100),
       uint_in("registration.max_outer_passes", r.max_outer_passes, r.min_outer_passes, 100),
       double_in("registration.min_relative_improvement", r.min_relative_improvement, 0.0, 1.0, false),
-      double_in("registration.p2d_regularization", r.p2d_regularization, 0.0, 1.0e3, r.cost == Cost::P2D),
+      double_in("registration.p2d_regularization", r.p2d_regularization, 0.0, 1.0e3,
+                r.cost == Cost::P2D || r.cost == Cost::Hybrid),
+      double_in("registration.line_condition", r.line_condition, 1.0, 1.0e12, false),
       uint_in("registration.min_correspondences", r.min_correspondences, 3, 1U << 24),
       double_in("registration.degenerate_eigenvalue", r.degenerate_eigenvalue, 0.0, 1.0e12, false),
       double_in("registration.prior_weight", r.prior_weight, 0.0, 1.0e6, false),

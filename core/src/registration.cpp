@@ -20,15 +20,32 @@ Registration::Registration(std::uint32_t max_source_points, std::uint32_t window
       correspondences_(static_cast<std::size_t>(max_source_points) * window),
       slot_capacity_(max_surface_points) {}
 
+Eigen::Matrix2d Registration::whitening(const SurfacePoint& t, const RegistrationParams& params) noexcept {
+  const double reg = params.p2d_regularization;
+  if (params.cost == Cost::Hybrid) {
+    const Eigen2 e = eigen_symmetric(t.covariance);
+    if (e.lambda_max > params.line_condition * std::max(e.lambda_min, 1e-12)) {
+      // A line: only the distance along the normal is measured (rank one, W^T W = n n^T / s2).
+      const double s2 = reg + std::max(e.lambda_min, 0.0);
+      return e.v_min * e.v_min.transpose() / std::sqrt(s2);
+    }
+  }
+  const Eigen::Matrix2d c = reg * Eigen::Matrix2d::Identity() + t.covariance;
+  const Eigen::LLT<Eigen::Matrix2d> llt(c.inverse());
+  return llt.info() == Eigen::Success ? Eigen::Matrix2d(llt.matrixU()) : Eigen::Matrix2d::Identity();
+}
+
 void Registration::set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept {
   const bool same = keyframes_ == &keyframes && target_version_ == keyframes.version() &&
                     grid_cell_ == params.association_radius_m && target_cost_ == params.cost &&
-                    target_regularization_ == params.p2d_regularization;
+                    target_regularization_ == params.p2d_regularization &&
+                    target_line_condition_ == params.line_condition;
   keyframes_ = &keyframes;
   if (same) return;
   target_version_ = keyframes.version();
   target_cost_ = params.cost;
   target_regularization_ = params.p2d_regularization;
+  target_line_condition_ = params.line_condition;
   grid_cell_ = params.association_radius_m;
   slot_capacity_ = keyframes.slot_capacity();
   grid_.clear(grid_cell_);
@@ -38,12 +55,7 @@ void Registration::set_target(const KeyframeWindow& keyframes, const Registratio
     for (std::uint32_t i = 0; i < keyframes.slot_count(slot); ++i) {
       const SurfacePoint& t = all[base + i];
       grid_.insert(base + i, t.mean);
-      if (params.cost == Cost::P2D) {
-        const Eigen::Matrix2d c = params.p2d_regularization * Eigen::Matrix2d::Identity() + t.covariance;
-        const Eigen::LLT<Eigen::Matrix2d> llt(c.inverse());
-        whitening_[base + i] = llt.info() == Eigen::Success ? Eigen::Matrix2d(llt.matrixU())
-                                                            : Eigen::Matrix2d::Identity();
-      }
+      if (params.cost == Cost::P2D || params.cost == Cost::Hybrid) whitening_[base + i] = whitening(t, params);
     }
   }
 }
@@ -140,6 +152,7 @@ double Registration::evaluate_any(std::span<const SurfacePoint> source, const SE
     case Cost::P2P:
       return evaluate<PointToPoint>(source, pose, params, h, g);
     case Cost::P2D:
+    case Cost::Hybrid:  // the same residual; the whitening of line targets is rank one
       return evaluate<PointToDistribution>(source, pose, params, h, g);
     case Cost::P2L:
       break;

@@ -55,25 +55,31 @@ TEST_CASE("presets equal the published configurations", "[config]") {
   CHECK_FALSE(validate(Config{}));
 }
 
-TEST_CASE("the cfeard preset is CFEAR-2 with a Cauchy loss and the motion prior, and the default", "[config]") {
+TEST_CASE("the cfeard preset is CFEAR-3's front end with the hybrid cost, Cauchy, 3 m radius and the prior; the default", "[config]") {
   const auto ours = preset("cfeard");
-  const auto c2 = preset("cfear-2");
+  const auto c3 = preset("cfear-3");
   REQUIRE(ours);
-  REQUIRE(c2);
+  REQUIRE(c3);
   CHECK(preset_names().front() == "cfeard");
+  CHECK(ours->registration.cost == Cost::Hybrid);
   CHECK(ours->registration.loss == Loss::Cauchy);
   CHECK(ours->registration.loss_scale == 0.1);
+  CHECK(ours->registration.association_radius_m == 3.0);
   CHECK(ours->registration.prior_weight == 1.0);
   CHECK(ours->registration.lock_information == 1.0);
-  // Everything else is CFEAR-2's.
+  CHECK(c3->registration.association_radius_m == 2.0);  // the papers' radius
+  // Everything else is CFEAR-3's.
   Config same = *ours;
-  same.registration.loss = c2->registration.loss;
-  same.registration.prior_weight = c2->registration.prior_weight;
-  same.registration.lock_information = c2->registration.lock_information;
+  same.registration.cost = c3->registration.cost;
+  same.registration.loss = c3->registration.loss;
+  same.registration.association_radius_m = c3->registration.association_radius_m;
+  same.registration.prior_weight = c3->registration.prior_weight;
+  same.registration.lock_information = c3->registration.lock_information;
   for (const ParamInfo& p : parameters()) {
     INFO(p.name);
-    CHECK(get_parameter(same, p.name) == get_parameter(*c2, p.name));
+    CHECK(get_parameter(same, p.name) == get_parameter(*c3, p.name));
   }
+  CHECK_FALSE(validate(*ours));
   // A default-constructed Config is the cfeard estimator (capacities and range gate aside).
   const Config plain{};
   for (const ParamInfo& p : parameters()) {

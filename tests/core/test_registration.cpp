@@ -64,7 +64,7 @@ TEST_CASE("registration recovers a known motion with each cost", "[registration]
   REQUIRE(target.size() > 50);
   const SE2 truth{1.3, -0.4, 3.0 * kDeg};
   const auto source = moved(target, truth);
-  for (const Cost cost : {Cost::P2L, Cost::P2P, Cost::P2D}) {
+  for (const Cost cost : {Cost::P2L, Cost::P2P, Cost::P2D, Cost::Hybrid}) {
     for (const Solver solver : {Solver::LevenbergMarquardt, Solver::GaussNewton}) {
       INFO("cost " << static_cast<int>(cost) << " solver " << static_cast<int>(solver));
       RegistrationParams rp;
@@ -92,6 +92,8 @@ TEST_CASE("registration between independently extracted scans (P2L)", "[registra
   const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
   const auto source = surface_points_of(test::in_frame(world, truth), sp);
   RegistrationParams rp;
+  rp.cost = Cost::P2L;
+  rp.association_radius_m = 2.0;
   Setup s;
   const auto out = register_once(s, target, source, SE2{}, rp);
   REQUIRE(out.converged);
@@ -144,11 +146,26 @@ TEST_CASE("in a corridor the prior holds the unconstrained direction at the pred
   const auto source = moved(target, truth);
   const SE2 prediction{3.7, 0.3, 1.5 * kDeg};
   const SE2 guess{3.7, 0.0, 0.0};
-  RegistrationParams rp;
   Setup s;
   s.keyframes.add(SE2{}, target);
+  {
+    // P2D is not degenerate here, wrongly: its along-wall term pulls the sensor-fixed cell
+    // means onto each other, i.e. toward a whole number of cells — the reason for Hybrid.
+    RegistrationParams p2d;
+    p2d.cost = Cost::P2D;
+    s.reg.set_target(s.keyframes, p2d);
+    const auto snapped = s.reg.align(source, guess, p2d, &prediction);
+    REQUIRE(snapped.converged);
+    CHECK(std::abs(snapped.pose.x - prediction.x) > 0.1);
+    CHECK(snapped.locked_directions == 0);
+  }
+  const Cost cost = GENERATE(Cost::P2L, Cost::Hybrid);
+  INFO("cost " << static_cast<int>(cost));
+  RegistrationParams rp;
+  rp.cost = cost;
   s.reg.set_target(s.keyframes, rp);
   const auto with = s.reg.align(source, guess, rp, &prediction);
+  CHECK(with.locked_directions == 1);
   REQUIRE(with.converged);
   CHECK(std::abs(with.pose.y - truth.y) < 0.01);  // the walls still decide what they can
   CHECK(std::abs(with.pose.yaw - truth.yaw) < 0.05 * kDeg);

@@ -67,7 +67,7 @@ budget_ms = 42.5
   CHECK(c.estimator.core.capacity.max_bins == 3800);
   CHECK(c.estimator.core.filter.k == 20);
   CHECK(c.estimator.core.filter.z_min == 55.0);
-  CHECK(c.estimator.core.registration.cost == cfear::Cost::P2D);
+  CHECK(c.estimator.core.registration.cost == cfear::Cost::P2D);  // set in the file
   CHECK(c.estimator.core.keyframes.window == 4);  // from the cfear-3 preset
   CHECK(c.estimator.core.capacity.max_points == 400 * 20);
   REQUIRE(c.can.sinks.size() == 2);

@@ -13,7 +13,9 @@
 
 namespace cfear {
 
-enum class Cost : std::uint8_t { P2L, P2P, P2D };
+// Hybrid: P2D for blob-like target surfaces (posts, trees, car corners), P2L for line-like
+// ones (walls, kerbs, fences), whose along-line position only says where the grid cell fell.
+enum class Cost : std::uint8_t { P2L, P2P, P2D, Hybrid };
 enum class Loss : std::uint8_t { None, Huber, Cauchy };
 enum class Weighting : std::uint8_t { Uniform, Similarity };
 enum class Solver : std::uint8_t { GaussNewton, LevenbergMarquardt };
@@ -30,7 +32,7 @@ struct SensorParams {
 };
 
 struct FilterParams {
-  std::uint32_t k = 12;         // strongest returns kept per azimuth
+  std::uint32_t k = 40;         // strongest returns kept per azimuth
   double z_min = 60.0;          // minimum intensity, in the scan's bin units
   double min_range_m = 2.5;     // gate applied before choosing the k strongest
   double max_range_m = 250.0;
@@ -44,19 +46,19 @@ struct MotionParams {
 };
 
 struct SurfaceParams {
-  double resolution_m = 3.5;        // r: search radius; grid leaf is r / downsample_factor
+  double resolution_m = 3.0;        // r: search radius; grid leaf is r / downsample_factor
   double downsample_factor = 1.0;   // f
   std::uint32_t min_points = 6;
-  bool intensity_weighting = false; // weight points by max(I - z_min, 0)
+  bool intensity_weighting = true;  // weight points by max(I - z_min, 0)
   double max_condition = 1.0e4;     // lambda_max / lambda_min
   double min_determinant = 1.0e-5;
 };
 
 struct RegistrationParams {
-  Cost cost = Cost::P2L;
+  Cost cost = Cost::Hybrid;
   Loss loss = Loss::Cauchy;
   double loss_scale = 0.1;                 // Huber delta / Cauchy c
-  double association_radius_m = 2.0;       // doubled on the first outer pass
+  double association_radius_m = 3.0;       // doubled on the first outer pass
   double normal_agreement_deg = 30.0;      // max angle between associated normals
   Weighting weighting = Weighting::Similarity;
   Solver solver = Solver::LevenbergMarquardt;
@@ -65,6 +67,7 @@ struct RegistrationParams {
   std::uint32_t max_outer_passes = 8;
   double min_relative_improvement = 1.0e-5;
   double p2d_regularization = 0.1;         // P2D: target covariance (reg*I + R S R^T)
+  double line_condition = 10.0;            // Hybrid: lambda_max / lambda_min above which a target is a line
   std::uint32_t min_correspondences = 10;  // fewer: registration failed, prediction only
   double degenerate_eigenvalue = 1.0;      // smaller min eigenvalue of J^T W J: Status::Degraded
   // Weight of the constant-velocity prediction in the registration cost: a pose 1 m (or, at
@@ -84,7 +87,7 @@ struct RegistrationParams {
 };
 
 struct KeyframeParams {
-  std::uint32_t window = 3;                // s: keyframes registered against jointly (CFEAR-2)
+  std::uint32_t window = 4;                // s: keyframes registered against jointly
   double translation_m = 1.5;
   double rotation_deg = 5.0;
 };
@@ -99,7 +102,8 @@ struct Config {
   KeyframeParams keyframes;
 };
 
-// Named configurations: "cfeard" (ours, the default: CFEAR-2 + Cauchy loss + motion prior) and
+// Named configurations: "cfeard" (ours, the default: CFEAR-3's front end, hybrid P2D/P2L cost, Cauchy loss,
+// 3 m association radius, motion prior and lock) and
 // the published "cfear-1", "cfear-2", "cfear-3" (Huber loss, no prior, as in the papers);
 // sensors: "cts350x" (Oxford, 0.0438 m, 3768 bins), "cir204" (MulRan/Boreas, z_min 70).
 // nullopt for an unknown name. A default-constructed Config equals preset("cfeard") apart

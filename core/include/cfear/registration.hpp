@@ -83,10 +83,14 @@ class Registration {
 
   const SE2* prior_ = nullptr;  // set for the duration of align()
 
+  // P2D / Hybrid: W with W^T W the information of a residual against target `t`.
+  static Eigen::Matrix2d whitening(const SurfacePoint& t, const RegistrationParams& params) noexcept;
+
   const KeyframeWindow* keyframes_ = nullptr;
   std::uint64_t target_version_ = ~0ULL;
   Cost target_cost_ = Cost::P2L;
   double target_regularization_ = -1.0;
+  double target_line_condition_ = -1.0;
   double grid_cell_ = 0.0;
   SpatialGrid grid_;
   std::vector<Eigen::Matrix2d> whitening_;  // per target point, P2D only
