@@ -1,4 +1,5 @@
-# daemon: cfear_daemon (threads, rings, scan assembly, supervision, config) and cfeard.
+# daemon: cfear_daemon (threads, rings, supervision, config) and cfeard. Scan assembly is
+# cfear::assembly (drivers/assembly), shared with the capture reader.
 find_package(spdlog REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
@@ -13,13 +14,6 @@ target_include_directories(cfear_daemon_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cfear_daemon_config PUBLIC cfear::core PRIVATE PkgConfig::TOMLPP)
 cfear_warnings(cfear_daemon_config)
-
-# Scan assembly (pure: no threads, no I/O), so it can be tested on its own.
-add_library(cfear_scan_assembler src/scan_assembler.cpp)
-target_include_directories(cfear_scan_assembler PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(cfear_scan_assembler PUBLIC cfear::core)
-cfear_warnings(cfear_scan_assembler)
 
 # The daemon runtime.
 find_package(Threads REQUIRED)
@@ -37,7 +31,7 @@ add_library(cfear::daemon ALIAS cfear_daemon)
 target_include_directories(cfear_daemon PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cfear_daemon
-  PUBLIC cfear_daemon_config cfear_scan_assembler cfear_spsc_ring cfear::core cfear::firmware_if
+  PUBLIC cfear_daemon_config cfear::assembly cfear_spsc_ring cfear::core cfear::firmware_if
          cfear_can_drivers cfear_gpio cfear_navtech_client Threads::Threads
   PRIVATE spdlog::spdlog PkgConfig::SYSTEMD)
 cfear_warnings(cfear_daemon)

@@ -3,12 +3,17 @@
 #include <cmath>
 #include <cstdio>
 
-#include "cfear/daemon/scan_assembler.hpp"
+#include "cfear/assembly/scan_assembler.hpp"
 #include "cfear/odometry.hpp"
 #include "shared.hpp"
 
 namespace cfear::daemon {
 namespace {
+
+using assembly::AssembledScan;
+using assembly::AssemblerStats;
+using assembly::ScanAssembler;
+using assembly::ScanFate;
 
 constexpr std::int64_t kIdleSleepNs = 1'000'000;
 constexpr std::int64_t kWaitNs = 20'000'000;  // bounds heartbeat spacing and stop latency
@@ -36,7 +41,7 @@ class OdometryWorker final : public Worker {
         s_.azimuths_bell.wait(ticket, kWaitNs);  // rx rings at the end of each rotation
         continue;
       }
-      const std::size_t finished = assembler_.add(*slot);
+      const std::size_t finished = feed(*slot);
       s_.azimuths.pop();  // the assembler copied what it needs
       publish_assembler_stats();
       for (std::size_t i = 0; i < finished; ++i) handle(assembler_.finished(i));
@@ -44,6 +49,15 @@ class OdometryWorker final : public Worker {
   }
 
  private:
+  std::size_t feed(const AzimuthSlot& slot) {
+    switch (slot.kind) {
+      case AzimuthSlot::Kind::Azimuth: return assembler_.add(slot.packet());
+      case AzimuthSlot::Kind::Geometry: return assembler_.set_geometry(slot.geometry);
+      case AzimuthSlot::Kind::Disconnected: return assembler_.disconnect();
+    }
+    return 0;
+  }
+
   void publish_assembler_stats() noexcept {
     const AssemblerStats& a = assembler_.stats();
     s_.counters.duplicates.store(a.duplicates, std::memory_order_relaxed);

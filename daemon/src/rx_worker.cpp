@@ -151,7 +151,7 @@ class RxWorker final : public Worker {
       s_.rx_event(Event::make(EventKind::ConfigRejected, 0, 0, problem));
       return;  // no start-FFT: the radar stays idle; a new configuration (or reconnect) may fix it
     }
-    Geometry g;
+    assembly::Geometry g;
     g.azimuths = c.azimuth_samples;
     g.bins = c.range_in_bins;
     g.encoder_size = c.encoder_size;
@@ -244,7 +244,7 @@ class RxWorker final : public Worker {
   }
 
   // Markers must not be lost: one waits here until the ring has room.
-  void push_marker(AzimuthSlot::Kind kind, const Geometry& g) {
+  void push_marker(AzimuthSlot::Kind kind, const assembly::Geometry& g) {
     pending_marker_ = kind;
     pending_geometry_ = g;
     has_pending_marker_ = true;
@@ -270,13 +270,13 @@ class RxWorker final : public Worker {
   nt::StreamDecoder decoder_;
   nt::TcpClient client_;
   bool configured_ = false;
-  Geometry geometry_;
+  assembly::Geometry geometry_;
   std::uint32_t dropped_pending_ = 0;
   std::uint32_t seen_in_rotation_ = 0, pushed_in_rotation_ = 0, last_index_ = 0;
   bool end_rotation_after_ = false;
   bool has_pending_marker_ = false;
   AzimuthSlot::Kind pending_marker_ = AzimuthSlot::Kind::Disconnected;
-  Geometry pending_geometry_;
+  assembly::Geometry pending_geometry_;
 };
 
 }  // namespace

@@ -54,6 +54,26 @@ struct SynthRadar {
     out.resize(navtech::encode_fft_data(out, f));
     return out;
   }
+  // The same azimuth as 16-bit data (type 31): bin_value in the top byte, noise in the low one,
+  // so a reader that keeps the top 8 bits sees exactly fft()'s bins.
+  std::vector<std::uint8_t> fft16(std::uint32_t rotation, std::uint32_t azimuth, std::uint16_t sweep) const {
+    std::vector<std::uint8_t> wide(2u * bins);
+    for (std::uint32_t b = 0; b < bins; ++b) {
+      wide[2 * b] = 0xAB;  // little-endian: low byte first
+      wide[2 * b + 1] = bin_value(rotation, azimuth, b);
+    }
+    navtech::FftData f;
+    f.sweep_counter = sweep;
+    f.azimuth = ticks(azimuth);
+    const std::int64_t t = stamp(rotation, azimuth);
+    f.ntp_seconds = static_cast<std::uint32_t>(t / 1'000'000'000);
+    f.ntp_split_seconds = static_cast<std::uint32_t>(t % 1'000'000'000);
+    f.depth = navtech::BinDepth::Bits16;
+    f.bins = wide;
+    std::vector<std::uint8_t> out(navtech::fft_message_size(bins, navtech::BinDepth::Bits16));
+    out.resize(navtech::encode_fft_data(out, f));
+    return out;
+  }
   std::vector<std::uint8_t> keep_alive() const {
     std::vector<std::uint8_t> out(navtech::kHeaderSize);
     out.resize(navtech::encode_keep_alive(out));

@@ -129,7 +129,7 @@ TEST_CASE("garbage between messages is skipped and a mid-stream pcap resyncs") {
   CHECK_THAT(mid.notes()[0], Catch::Contains("no configuration message"));
 }
 
-TEST_CASE("reordered and duplicated packets land in their slots, missing ones are invalid") {
+TEST_CASE("reordered and duplicated packets land in their slots, missing ones are left out") {
   const SynthRadar radar;
   auto msgs = radar.messages(2);
   // rotation 0 fft messages are msgs[2..101]: swap two, duplicate one, drop one
@@ -142,22 +142,55 @@ TEST_CASE("reordered and duplicated packets land in their slots, missing ones ar
   const auto scans = read_all(src);
   REQUIRE(scans.size() == 2);
   const OwnedScan& s = scans[0];
-  int invalid = 0;
-  for (std::uint32_t a = 0; a < radar.azimuths; ++a) {
-    if (!s.valid[a]) {
-      ++invalid;
-      CHECK(a == 47);
-      CHECK(s.encoder_ticks[a] == radar.ticks(a));
-      CHECK(s.stamp_ns[a] == radar.stamp(0, a));  // interpolated at the rotation rate
-      continue;
-    }
-    CHECK(s.stamp_ns[a] == radar.stamp(0, a));
-    CHECK(s.bins8[a * radar.bins + 3] == SynthRadar::bin_value(0, a, 3));
+  // cfeard's rule: rows are the received azimuths only, in angle order (no zero-filled row).
+  REQUIRE(s.azimuths + 1 == radar.azimuths);
+  CHECK_FALSE(s.restart);
+  for (std::uint32_t row = 0; row < s.azimuths; ++row) {
+    const std::uint32_t a = row < 47 ? row : row + 1;
+    CHECK(s.valid[row] == 1);
+    CHECK(s.encoder_ticks[row] == radar.ticks(a));
+    CHECK(s.stamp_ns[row] == radar.stamp(0, a));
+    CHECK(s.bins8[row * radar.bins + 3] == SynthRadar::bin_value(0, a, 3));
   }
-  CHECK(invalid == 1);
   check_scan(radar, scans[1], 1);
   CHECK(src.stats().rotations.duplicates == 1);
+  CHECK(src.stats().rotations.out_of_order >= 1);
   CHECK(src.stats().rotations.missing_azimuths == 1);
+}
+
+TEST_CASE("a sweep-counter restart drops the partial rotation and flags the next scan restart") {
+  const SynthRadar radar;
+  auto msgs = radar.messages(3);
+  // Rotation 1 from azimuth 50 on comes from a restarted radar: its sweep counter jumps (the
+  // message index of azimuth a of rotation r is 2 + r * 101 + a).
+  std::uint16_t sweep = 30000;
+  for (std::uint32_t r = 1; r < 3; ++r)
+    for (std::uint32_t a = r == 1 ? 50 : 0; a < radar.azimuths; ++a) msgs[2 + r * 101 + a] = radar.fft(r, a, sweep++);
+  const auto native = temp_file("restart.cfcap");
+  write_native(native, SynthRadar::concat(msgs), 4096);
+  CaptureSource src(native);
+  const auto scans = read_all(src);
+  REQUIRE(scans.size() == 2);  // rotation 1 is cut by the restart: dropped
+  check_scan(radar, scans[0], 0);
+  CHECK_FALSE(scans[0].restart);
+  check_scan(radar, scans[1], 2);
+  CHECK(scans[1].restart);
+  CHECK(src.stats().rotations.sweep_resets == 1);
+  CHECK(src.stats().rotations.dropped_incomplete == 2);  // before and after the restart
+}
+
+TEST_CASE("16-bit FFT packets are reduced to their top 8 bits") {
+  const SynthRadar radar;
+  auto msgs = radar.messages(1);
+  for (std::uint32_t a = 0; a < radar.azimuths; ++a)  // rotation 0 as 16-bit data
+    msgs[2 + a] = radar.fft16(0, a, static_cast<std::uint16_t>(a));
+  const auto native = temp_file("wide.cfcap");
+  write_native(native, SynthRadar::concat(msgs), 4096);
+  CaptureSource src(native);
+  const auto scans = read_all(src);
+  REQUIRE(scans.size() == 1);
+  check_scan(radar, scans[0], 0);
+  CHECK(src.stats().fft_16bit == radar.azimuths);
 }
 
 TEST_CASE("a truncated capture replays the complete rotations and notes the cut") {

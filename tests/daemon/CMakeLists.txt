@@ -3,7 +3,7 @@ find_package(Threads REQUIRED)
 cfear_add_test(daemon_spsc_ring_test SOURCES spsc_ring_test.cpp LIBS cfear_spsc_ring Threads::Threads
                LABELS concurrency TIMEOUT 120)
 cfear_add_test(daemon_config_test SOURCES config_test.cpp LIBS cfear_daemon_config LABELS unit)
-cfear_add_test(daemon_scan_assembler_test SOURCES scan_assembler_test.cpp LIBS cfear_scan_assembler LABELS unit)
+cfear_add_test(daemon_scan_assembler_test SOURCES scan_assembler_test.cpp LIBS cfear::assembly LABELS unit)
 cfear_add_test(daemon_e2e_test SOURCES daemon_e2e_test.cpp
                LIBS cfear_daemon cfear::firmware_if cfear::core Threads::Threads
                LABELS concurrency TIMEOUT 300)

@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "cfear/daemon/scan_assembler.hpp"
+#include "cfear/assembly/scan_assembler.hpp"
 
-using namespace cfear::daemon;
+using namespace cfear::assembly;
 
 namespace {
 constexpr std::uint32_t kAz = 400, kBins = 64, kEnc = 5600;
@@ -16,18 +16,13 @@ struct Feeder {
   std::uint16_t sweep = 1000;
   std::vector<AssembledScan> out;
 
-  Feeder() {
-    AzimuthSlot g;
-    g.kind = AzimuthSlot::Kind::Geometry;
-    g.geometry = {kAz, kBins, kEnc, 0.0438, 0.0, 4.0};
-    collect(assembler.add(g));
-  }
+  Feeder() { collect(assembler.set_geometry({kAz, kBins, kEnc, 0.0438, 0.0, 4.0})); }
   void collect(std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) out.push_back(assembler.finished(i));
   }
   // Azimuth `index` of rotation `rot`; bins carry (index, rotation) so rows can be checked.
   void azimuth(std::uint32_t index, std::uint32_t rot = 0, std::uint32_t dropped_before = 0) {
-    AzimuthSlot s;
+    AzimuthPacket s;
     s.sweep_counter = sweep++;
     s.encoder_ticks = static_cast<std::uint16_t>(index * (kEnc / kAz));
     s.bin_count = kBins;
@@ -59,6 +54,7 @@ TEST_CASE("a full rotation is finished on its last azimuth, in angle order") {
   CHECK(s.view.bin_count == kBins);
   for (std::uint32_t r = 0; r < kAz; ++r) CHECK(row_tag(s.view, r) == r % 256);
   for (std::uint32_t r = 1; r < kAz; ++r) CHECK(s.view.azimuth_rad[r] > s.view.azimuth_rad[r - 1]);
+  for (std::uint32_t r = 0; r < kAz; ++r) CHECK(s.encoder_ticks[r] == r * (kEnc / kAz));
   CHECK(s.view.range_resolution_m == 0.0438);
   CHECK_FALSE(s.reset);
 }
@@ -84,6 +80,7 @@ TEST_CASE("missing azimuths: within the share kept and compacted, beyond it drop
   CHECK(row_tag(s.view, 9) == 9);
   CHECK(row_tag(s.view, 10) == 11);  // row 10 was missing: rows moved down
   CHECK(row_tag(s.view, 19) == 21);
+  CHECK(s.encoder_ticks[10] == 11 * (kEnc / kAz));  // ticks move with their rows
   for (std::uint32_t i = 0; i < kAz; ++i)
     if (i % 10 != 0) f.azimuth(i, 1);  // 10 % missing > 5 %
   REQUIRE(f.out.size() == 2);
@@ -177,28 +174,24 @@ TEST_CASE("azimuths the rx thread lost to a full ring make the scan an overflow 
 TEST_CASE("disconnect and new geometry end the partial scan; data before geometry is discarded") {
   ScanAssembler a(kAz, kBins, 0.05);
   std::vector<std::uint8_t> bins(kBins, 1);
-  AzimuthSlot s;
+  AzimuthPacket s;
   s.bins = bins.data();
   s.bin_count = kBins;
   CHECK(a.add(s) == 0);
   CHECK(a.stats().before_geometry == 1);
-  AzimuthSlot g;
-  g.kind = AzimuthSlot::Kind::Geometry;
-  g.geometry = {kAz, kBins, kEnc, 0.05, 0.0, 4.0};
-  a.add(g);
+  Geometry g{kAz, kBins, kEnc, 0.05, 0.0, 4.0};
+  a.set_geometry(g);
   for (std::uint16_t i = 0; i < 50; ++i) {
     s.sweep_counter = i;
     s.encoder_ticks = static_cast<std::uint16_t>(i * 14);
     a.add(s);
   }
-  AzimuthSlot d;
-  d.kind = AzimuthSlot::Kind::Disconnected;
-  REQUIRE(a.add(d) == 1);
+  REQUIRE(a.disconnect() == 1);
   CHECK(a.finished(0).fate == ScanFate::Incomplete);
   CHECK(a.finished(0).received == 50);
   // A geometry beyond capacity is refused: azimuths are then discarded.
-  g.geometry.bins = kBins + 1;
-  a.add(g);
+  g.bins = kBins + 1;
+  a.set_geometry(g);
   s.sweep_counter = 51;
   a.add(s);
   CHECK(a.stats().before_geometry == 2);

@@ -1,5 +1,6 @@
 #include "cfear/capture/capture_source.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstring>
@@ -57,7 +58,6 @@ CaptureSource::CaptureSource(const std::filesystem::path& path, CaptureOptions o
       options_(options),
       format_(detect_format(path)),
       stream_(open_byte_stream(path, options.radar_port)),
-      assembler_(options.min_fill),
       sensor_(options.fallback_sensor) {
   nt::StreamDecoder::Limits limits = nt::StreamDecoder::Limits::client();
   limits.max_bins = options.max_bins;
@@ -76,8 +76,40 @@ CaptureStats CaptureSource::stats() const {
   CaptureStats s = stats_;
   s.rejected = decoder_->stats().rejected;
   s.bytes_skipped = decoder_->stats().bytes_skipped;
-  s.rotations = assembler_.stats();
+  assembly::AssemblerStats a = carried_;
+  if (assembler_) {
+    const assembly::AssemblerStats& now = assembler_->stats();
+    a.duplicates += now.duplicates;
+    a.late += now.late;
+    a.out_of_order += now.out_of_order;
+    a.sweep_resets += now.sweep_resets;
+  }
+  s.rotations.duplicates = a.duplicates;
+  s.rotations.late = a.late;
+  s.rotations.out_of_order = a.out_of_order;
+  s.rotations.sweep_resets = a.sweep_resets;
   return s;
+}
+
+// Copies the Ready scans of the assembler's last call out at once: the assembler reuses its
+// result slots on the next call.
+void CaptureSource::collect(std::size_t finished) {
+  for (std::size_t i = 0; i < finished; ++i) {
+    const assembly::AssembledScan& scan = assembler_->finished(i);
+    if (scan.fate != assembly::ScanFate::Ready) {
+      ++stats_.rotations.dropped_incomplete;
+      continue;
+    }
+    datasets::OwnedScan owned;
+    if (!spare_.empty()) {  // reuse the buffers of a scan already handed out
+      owned = std::move(spare_.back());
+      spare_.pop_back();
+    }
+    take(scan, owned);
+    ready_.push_back(std::move(owned));
+    ++stats_.rotations.scans;
+    stats_.rotations.missing_azimuths += scan.expected - scan.received;
+  }
 }
 
 void CaptureSource::apply_configuration(const datasets::SensorInfo& sensor) {
@@ -87,11 +119,29 @@ void CaptureSource::apply_configuration(const datasets::SensorInfo& sensor) {
   if (changed)
     notes_.push_back("radar configuration changed mid-capture (" + std::to_string(sensor.azimuths) +
                      " azimuths, " + std::to_string(sensor.bins) + " bins); the rotation in progress was dropped");
-  if (!configured_ || changed) {
-    sensor_ = sensor;
-    assembler_.configure(sensor_);
-  }
+  sensor_ = sensor;
   configured_ = true;
+  if (assembler_ && (sensor.azimuths > assembler_->max_azimuths() || sensor.bins > assembler_->max_bins())) {
+    collect(assembler_->disconnect());  // a bigger geometry: a bigger assembler (stats carried over)
+    const assembly::AssemblerStats& a = assembler_->stats();
+    carried_.duplicates += a.duplicates;
+    carried_.late += a.late;
+    carried_.out_of_order += a.out_of_order;
+    carried_.sweep_resets += a.sweep_resets;
+    assembler_.reset();
+  }
+  if (!assembler_) assembler_.emplace(std::max(sensor.azimuths, 1u), std::max(sensor.bins, 1u),
+                                      options_.max_missing_share);
+  assembly::Geometry g;
+  g.azimuths = sensor.azimuths;
+  g.bins = sensor.bins;
+  g.encoder_size = sensor.encoder_size;
+  g.range_resolution_m = sensor.range_resolution_m;
+  g.range_offset_m = sensor.range_offset_m;
+  g.rotation_hz = sensor.rotation_hz;
+  // Like cfeard: every configuration message is a geometry marker (ends a partial scan and
+  // starts sweep-counter tracking over).
+  collect(assembler_->set_geometry(g));
 }
 
 CaptureSource::Event CaptureSource::pump() {
@@ -106,8 +156,8 @@ CaptureSource::Event CaptureSource::pump() {
     if (!stream_->next(chunk)) {
       ended_ = true;
       if (!stream_->truncation().empty()) notes_.push_back(stream_->truncation());
-      if (assembler_.finish()) scan_ready_ = true;
-      return scan_ready_ ? Event::ScanReady : Event::End;
+      if (assembler_) collect(assembler_->disconnect());  // as cfeard at the end of the input
+      return !ready_.empty() ? Event::ScanReady : Event::End;
     }
     ++stats_.chunks;
     if (chunk.discontinuity) {  // bytes are missing: a half-decoded message must not continue
@@ -133,7 +183,7 @@ CaptureSource::Event CaptureSource::pump() {
       s.rotation_hz = c.rotation_hz();
       if (s.model.empty() || s.model == options_.fallback_sensor.model) s.model = "Navtech (from capture)";
       apply_configuration(s);
-      return Event::Configured;
+      return !ready_.empty() ? Event::ScanReady : Event::Configured;
     }
     case nt::MessageType::FftData:
     case nt::MessageType::HighPrecisionFftData: {
@@ -145,20 +195,29 @@ CaptureSource::Event CaptureSource::pump() {
         notes_.push_back("capture has no configuration message before the first FFT packet; assumed " +
                          std::to_string(s.azimuths) + " azimuths, encoder " + std::to_string(s.encoder_size) +
                          " ticks, " + std::to_string(s.bins) + " bins");
+        assumed_ = true;
         apply_configuration(s);
       }
+      if (f.bin_count() > sensor_.bins) {  // cfeard drops these too (fft_over_capacity)
+        ++stats_.fft_oversized;
+        return Event::None;
+      }
       std::span<const std::uint8_t> bins = f.bins;
-      if (f.depth == nt::BinDepth::Bits16) {  // keep the top 8 bits
+      if (f.depth == nt::BinDepth::Bits16) {  // the top 8 bits, as cfeard's rx thread does
+        ++stats_.fft_16bit;
         row8_.resize(f.bin_count());
         for (std::size_t i = 0; i < row8_.size(); ++i) row8_[i] = static_cast<std::uint8_t>(f.bin(i) >> 8);
         bins = row8_;
       }
-      const std::int64_t stamp = f.stamp_ns() != 0 ? f.stamp_ns() : chunk_stamp_ns_;
-      if (assembler_.add(f.azimuth, stamp, bins)) {
-        scan_ready_ = true;
-        return Event::ScanReady;
-      }
-      return Event::None;
+      assembly::AzimuthPacket p;
+      p.sweep_counter = f.sweep_counter;
+      p.encoder_ticks = f.azimuth;
+      p.bins = bins.data();
+      p.bin_count = static_cast<std::uint32_t>(bins.size());
+      p.stamp_ns = f.stamp_ns() != 0 ? f.stamp_ns() : chunk_stamp_ns_;
+      p.recv_ns = chunk_stamp_ns_;
+      collect(assembler_->add(p));
+      return !ready_.empty() ? Event::ScanReady : Event::None;
     }
     default:
       ++stats_.other_messages;
@@ -166,11 +225,31 @@ CaptureSource::Event CaptureSource::pump() {
   }
 }
 
+void CaptureSource::take(const assembly::AssembledScan& scan, datasets::OwnedScan& out) const {
+  const cfear::PolarScanView& v = scan.view;
+  const std::uint32_t rows = v.azimuth_count, bins = v.bin_count;
+  out.azimuths = rows;
+  out.bins = bins;
+  out.bins8.resize(static_cast<std::size_t>(rows) * bins);
+  for (std::uint32_t r = 0; r < rows; ++r)
+    std::memcpy(&out.bins8[static_cast<std::size_t>(r) * bins], v.bins8 + static_cast<std::size_t>(r) * v.row_stride,
+                bins);
+  out.encoder_ticks.assign(scan.encoder_ticks, scan.encoder_ticks + rows);
+  out.azimuth_rad.assign(v.azimuth_rad, v.azimuth_rad + rows);
+  out.stamp_ns.assign(v.stamp_ns, v.stamp_ns + rows);
+  out.valid.assign(rows, 1);  // compacted: every row was received
+  out.scan_stamp_ns = rows > 0 ? v.stamp_ns[0] + (v.stamp_ns[rows - 1] - v.stamp_ns[0]) / 2 : 0;
+  out.range_resolution_m = v.range_resolution_m;
+  out.range_offset_m = v.range_offset_m;
+  out.restart = scan.reset;
+}
+
 bool CaptureSource::next(datasets::OwnedScan& out) {
-  while (!scan_ready_ && !ended_) pump();
-  if (!scan_ready_) return false;
-  assembler_.take(out);
-  scan_ready_ = false;
+  while (ready_.empty() && !ended_) pump();
+  if (ready_.empty()) return false;
+  std::swap(out, ready_.front());
+  spare_.push_back(std::move(ready_.front()));
+  ready_.pop_front();
   return true;
 }
 

@@ -4,17 +4,9 @@
 // arena allocated once with the ring; a slot only points into it.
 #include <cstdint>
 
-namespace cfear::daemon {
+#include "cfear/assembly/scan_assembler.hpp"
 
-// Radar geometry of one connection, from its configuration message.
-struct Geometry {
-  std::uint32_t azimuths = 0;      // per rotation
-  std::uint32_t bins = 0;          // per azimuth
-  std::uint32_t encoder_size = 0;  // ticks per rotation
-  double range_resolution_m = 0.0;
-  double range_offset_m = 0.0;
-  double rotation_hz = 0.0;
-};
+namespace cfear::daemon {
 
 struct AzimuthSlot {
   enum class Kind : std::uint8_t {
@@ -29,8 +21,12 @@ struct AzimuthSlot {
   std::uint32_t dropped_before = 0;  // azimuths rx dropped (ring full) since the previous slot
   std::int64_t stamp_ns = 0;         // radar time (UNIX ns)
   std::int64_t recv_ns = 0;          // monotonic time the packet's last byte was received
-  Geometry geometry;                 // Kind::Geometry
+  cfear::assembly::Geometry geometry;                 // Kind::Geometry
   std::uint8_t* bins = nullptr;      // -> arena, capacity.max_bins bytes
+
+  cfear::assembly::AzimuthPacket packet() const noexcept {
+    return {sweep_counter, encoder_ticks, bins, bin_count, stamp_ns, recv_ns, dropped_before};
+  }
 };
 
 }  // namespace cfear::daemon

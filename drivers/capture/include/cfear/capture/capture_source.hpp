@@ -2,17 +2,23 @@
 // A RadarSource over a capture file of any supported format (native, pcap/pcapng, .colraw,
 // detected from the first bytes). The recovered byte stream goes through the firmware_if
 // StreamDecoder exactly as live TCP data would, and azimuth packets are assembled into
-// rotations by RotationAssembler. The sensor geometry comes from the capture's configuration
+// rotations by cfear::assembly::ScanAssembler, the daemon's own assembler, so a capture gives
+// the scans (and poses) cfeard gives for the same bytes: missing azimuths are left out (not
+// zero-filled), a scan missing more than max_missing_share is dropped, a sweep-counter
+// restart flags the next scan `restart`. 16-bit FFT data is reduced to its top 8 bits, as in
+// cfeard. The sensor geometry comes from the capture's configuration
 // message; a capture that starts after it (a pcap begun mid-stream) uses `fallback_sensor`
 // with the bin count taken from the first FFT packet, and says so in notes().
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cfear/capture/byte_stream.hpp"
-#include "cfear/capture/rotation_assembler.hpp"
+#include "cfear/assembly/scan_assembler.hpp"
 #include "cfear/datasets/radar_source.hpp"
 
 namespace cfear::navtech {
@@ -32,9 +38,16 @@ std::unique_ptr<ByteStream> open_byte_stream(const std::filesystem::path& path, 
 
 struct CaptureOptions {
   std::uint16_t radar_port = 6317;  // pcap: TCP port of the radar
-  double min_fill = 0.95;           // share of azimuths a rotation needs (cfeard: max_missing_share 0.05)
+  double max_missing_share = 0.05;  // a scan missing more azimuths is dropped (cfeard's assembly.max_missing_share)
   std::size_t max_bins = 8192;      // decoder bin capacity
   datasets::SensorInfo fallback_sensor{};  // when the capture has no configuration message
+};
+
+struct RotationStats {
+  std::uint64_t scans = 0;               // rotations handed out
+  std::uint64_t dropped_incomplete = 0;  // rotations missing more than max_missing_share (or cut by a restart)
+  std::uint64_t missing_azimuths = 0;    // azimuths absent from the scans handed out
+  std::uint64_t duplicates = 0, late = 0, out_of_order = 0, sweep_resets = 0;
 };
 
 struct CaptureStats {
@@ -45,6 +58,8 @@ struct CaptureStats {
   std::uint64_t other_messages = 0;   // keep-alives, unknown ids, …
   std::uint64_t rejected = 0;         // messages the decoder rejected
   std::uint64_t bytes_skipped = 0;    // garbage skipped while resynchronising
+  std::uint64_t fft_16bit = 0;        // 16-bit FFT packets (reduced to their top 8 bits)
+  std::uint64_t fft_oversized = 0;    // FFT packets with more bins than configured (dropped, as cfeard does)
   RotationStats rotations;
 };
 
@@ -58,6 +73,9 @@ class CaptureSource final : public datasets::RadarSource {
   bool next(datasets::OwnedScan& out) override;
 
   CaptureFormat format() const noexcept { return format_; }
+  // True when the capture had no configuration message before its first FFT packet and the
+  // geometry is `fallback_sensor`'s (cfeard's file source refuses such a capture).
+  bool assumed_configuration() const noexcept { return assumed_; }
   CaptureStats stats() const;
   // Things a user should know about the replay: a truncated file, an assumed configuration,
   // a configuration change. Grows while reading.
@@ -67,17 +85,22 @@ class CaptureSource final : public datasets::RadarSource {
   enum class Event { None, Configured, ScanReady, End };
   Event pump();
   void apply_configuration(const datasets::SensorInfo& sensor);
+  void collect(std::size_t finished);  // copies the Ready scans of the assembler's last call
+  void take(const assembly::AssembledScan& scan, datasets::OwnedScan& out) const;
 
   std::string path_;
   CaptureOptions options_;
   CaptureFormat format_;
   std::unique_ptr<ByteStream> stream_;
   std::unique_ptr<navtech::StreamDecoder> decoder_;
-  RotationAssembler assembler_;
+  std::optional<assembly::ScanAssembler> assembler_;  // sized on the first configuration
+  assembly::AssemblerStats carried_;                  // of assemblers replaced by a bigger one
+  std::deque<datasets::OwnedScan> ready_;             // assembled, not handed out yet
+  std::vector<datasets::OwnedScan> spare_;            // buffers to reuse (no allocation per scan)
   datasets::SensorInfo sensor_;
   bool configured_ = false;
+  bool assumed_ = false;
   bool ended_ = false;
-  bool scan_ready_ = false;
   std::int64_t chunk_stamp_ns_ = 0;
   std::span<const std::uint8_t> pending_;  // bytes of the current chunk not yet fed
   std::vector<std::uint8_t> row8_;         // 16-bit bins scaled to 8 bits

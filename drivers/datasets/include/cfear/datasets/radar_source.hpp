@@ -36,6 +36,7 @@ struct OwnedScan {
   std::int64_t scan_stamp_ns = 0;           // the dataset's own stamp for the scan (file name …)
   double range_resolution_m = 0.0438;
   double range_offset_m = 0.0;
+  bool restart = false;  // the radar restarted before this scan (captures): the estimator starts over
 
   PolarScanView view() const noexcept {
     PolarScanView v;

@@ -9,30 +9,52 @@
 //  - packets that belong to an already finished rotation (late) are discarded;
 //  - a sweep-counter jump that is neither a small gap nor a small step back means the radar
 //    restarted: the partial scan is dropped and the next scan is flagged `reset` (counters
-//    are compared within one connection; a geometry marker starts a new connection);
+//    are compared within one connection; set_geometry() starts a new connection);
 //  - a geometry change or disconnect ends the partial scan;
 //  - a finished scan missing more than max_missing_share of its azimuths is dropped
-//    (incomplete, or overflow when the rx thread lost azimuths to a full ring).
+//    (incomplete, or overflow when the producer lost azimuths, `dropped_before`).
 // Rows of a finished scan are compacted (present azimuths only, in angle order), so the view
 // never contains a row that was not received. No allocation after construction.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "cfear/daemon/azimuth_slot.hpp"
 #include "cfear/scan.hpp"
 
-namespace cfear::daemon {
+namespace cfear::assembly {
+
+// Radar geometry of one connection, from its configuration message.
+struct Geometry {
+  std::uint32_t azimuths = 0;      // per rotation
+  std::uint32_t bins = 0;          // per azimuth
+  std::uint32_t encoder_size = 0;  // ticks per rotation
+  double range_resolution_m = 0.0;
+  double range_offset_m = 0.0;
+  double rotation_hz = 0.0;
+};
+
+// One FFT packet's fields, as the assembler needs them. `bins` is read during add() only.
+struct AzimuthPacket {
+  std::uint16_t sweep_counter = 0;
+  std::uint16_t encoder_ticks = 0;
+  const std::uint8_t* bins = nullptr;  // 8-bit bins (16-bit data reduced to its top 8 bits)
+  std::uint32_t bin_count = 0;
+  std::int64_t stamp_ns = 0;           // radar time (UNIX ns)
+  std::int64_t recv_ns = 0;            // when the packet's last byte arrived (monotonic / capture)
+  std::uint32_t dropped_before = 0;    // azimuths the producer lost since the previous packet
+};
 
 enum class ScanFate : std::uint8_t { Ready, Incomplete, Overflow };
 
 struct AssembledScan {
   ScanFate fate = ScanFate::Ready;
-  cfear::PolarScanView view;      // valid until the second-next finished scan
-  std::uint32_t expected = 0;     // azimuths per rotation
+  cfear::PolarScanView view;                     // valid until the second-next finished scan
+  const std::uint16_t* encoder_ticks = nullptr;  // per row of view, like view.azimuth_rad
+  std::uint32_t expected = 0;                    // azimuths per rotation
   std::uint32_t received = 0;
-  std::int64_t last_recv_ns = 0;  // monotonic arrival of the newest azimuth in the scan
-  bool reset = false;             // radar restarted before this scan: reset the estimator
+  std::int64_t last_recv_ns = 0;                 // arrival of the newest azimuth in the scan
+  bool reset = false;                            // radar restarted before this scan: reset the estimator
 };
 
 struct AssemblerStats {
@@ -49,19 +71,27 @@ class ScanAssembler {
  public:
   ScanAssembler(std::uint32_t max_azimuths, std::uint32_t max_bins, double max_missing_share);
 
-  // Feeds one ring slot. Returns how many scans it finished (0, 1 or 2); read them with
-  // finished(i). A finished scan stays readable until two more scans have finished.
-  std::size_t add(const AzimuthSlot& slot);
-  const AssembledScan& finished(std::size_t i) const noexcept { return out_[i]; }
+  // Each call returns how many scans it finished (0, 1 or 2); read them with finished(i).
+  // A finished scan stays readable until two more scans have finished.
+  std::size_t add(const AzimuthPacket& packet);
+  // A (re)connection delivered this configuration: the partial scan ends. A geometry beyond
+  // the capacity is refused (the following azimuths count as before_geometry).
+  std::size_t set_geometry(const Geometry& geometry);
+  // The connection or the data ended: the partial scan ends.
+  std::size_t disconnect();
 
+  const AssembledScan& finished(std::size_t i) const noexcept { return out_[i]; }
   const AssemblerStats& stats() const noexcept { return stats_; }
   const Geometry& geometry() const noexcept { return geometry_; }
+  std::uint32_t max_azimuths() const noexcept { return max_azimuths_; }
+  std::uint32_t max_bins() const noexcept { return max_bins_; }
 
  private:
   struct Buffer {
     std::vector<std::uint8_t> bins;  // max_azimuths * max_bins
     std::vector<double> angle;
     std::vector<std::int64_t> stamp;
+    std::vector<std::uint16_t> ticks;
     std::vector<std::uint8_t> present;
     std::uint32_t received = 0;
     std::uint32_t max_index = 0;
@@ -72,7 +102,9 @@ class ScanAssembler {
 
   void start_scan(bool reset);
   void finish_scan(std::size_t& emitted, bool force_drop);  // current buffer -> out_, switches buffers
-  void place(const AzimuthSlot& slot, std::uint32_t index);
+  void compact(Buffer& b, AssembledScan& out) const;
+  void place(const AzimuthPacket& packet, std::uint32_t index);
+  std::size_t end_partial();
 
   std::uint32_t max_azimuths_;
   std::uint32_t max_bins_;
@@ -90,4 +122,4 @@ class ScanAssembler {
   AssemblerStats stats_;
 };
 
-}  // namespace cfear::daemon
+}  // namespace cfear::assembly

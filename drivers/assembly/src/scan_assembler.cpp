@@ -1,12 +1,12 @@
 // Azimuth packets -> rotations (rules in scan_assembler.hpp).
-#include "cfear/daemon/scan_assembler.hpp"
+#include "cfear/assembly/scan_assembler.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-namespace cfear::daemon {
+namespace cfear::assembly {
 
 ScanAssembler::ScanAssembler(std::uint32_t max_azimuths, std::uint32_t max_bins, double max_missing_share)
     : max_azimuths_(max_azimuths), max_bins_(max_bins), max_missing_share_(max_missing_share) {
@@ -15,6 +15,7 @@ ScanAssembler::ScanAssembler(std::uint32_t max_azimuths, std::uint32_t max_bins,
     b.bins.assign(static_cast<std::size_t>(max_azimuths) * max_bins, 0);
     b.angle.assign(max_azimuths, 0.0);
     b.stamp.assign(max_azimuths, 0);
+    b.ticks.assign(max_azimuths, 0);
     b.present.assign(max_azimuths, 0);
   }
 }
@@ -30,6 +31,33 @@ void ScanAssembler::start_scan(bool reset) {
   pending_overflow_ = 0;
   open_ = true;
   expect_start_ = false;
+}
+
+// Received rows only, in index (angle) order. Rows only move down.
+void ScanAssembler::compact(Buffer& b, AssembledScan& out) const {
+  std::uint32_t rows = 0;
+  for (std::uint32_t i = 0; i < geometry_.azimuths; ++i) {
+    if (b.present[i] == 0) continue;
+    if (rows != i) {
+      std::memmove(&b.bins[static_cast<std::size_t>(rows) * max_bins_],
+                   &b.bins[static_cast<std::size_t>(i) * max_bins_], geometry_.bins);
+      b.angle[rows] = b.angle[i];
+      b.stamp[rows] = b.stamp[i];
+      b.ticks[rows] = b.ticks[i];
+    }
+    ++rows;
+  }
+  cfear::PolarScanView& v = out.view;
+  v.azimuth_count = rows;
+  v.bin_count = geometry_.bins;
+  v.row_stride = max_bins_;
+  v.depth = cfear::BinDepth::U8;
+  v.bins8 = b.bins.data();
+  v.azimuth_rad = b.angle.data();
+  v.stamp_ns = b.stamp.data();
+  v.range_resolution_m = geometry_.range_resolution_m;
+  v.range_offset_m = geometry_.range_offset_m;
+  out.encoder_ticks = b.ticks.data();
 }
 
 void ScanAssembler::finish_scan(std::size_t& emitted, bool force_drop) {
@@ -48,35 +76,14 @@ void ScanAssembler::finish_scan(std::size_t& emitted, bool force_drop) {
     // A reset that was flagged on a dropped scan still applies to the next one.
     pending_reset_ = pending_reset_ || b.reset;
   } else {
-    // Compact: received rows only, in index (angle) order. Rows only move down.
-    std::uint32_t rows = 0;
-    for (std::uint32_t i = 0; i < expected; ++i) {
-      if (b.present[i] == 0) continue;
-      if (rows != i) {
-        std::memmove(&b.bins[static_cast<std::size_t>(rows) * max_bins_],
-                     &b.bins[static_cast<std::size_t>(i) * max_bins_], geometry_.bins);
-        b.angle[rows] = b.angle[i];
-        b.stamp[rows] = b.stamp[i];
-      }
-      ++rows;
-    }
-    cfear::PolarScanView& v = out.view;
-    v.azimuth_count = rows;
-    v.bin_count = geometry_.bins;
-    v.row_stride = max_bins_;
-    v.depth = cfear::BinDepth::U8;
-    v.bins8 = b.bins.data();
-    v.azimuth_rad = b.angle.data();
-    v.stamp_ns = b.stamp.data();
-    v.range_resolution_m = geometry_.range_resolution_m;
-    v.range_offset_m = geometry_.range_offset_m;
+    compact(b, out);
     out.fate = ScanFate::Ready;
   }
   current_ ^= 1U;
   open_ = false;
 }
 
-void ScanAssembler::place(const AzimuthSlot& slot, std::uint32_t index) {
+void ScanAssembler::place(const AzimuthPacket& p, std::uint32_t index) {
   Buffer& b = buffers_[current_];
   if (b.present[index] != 0) {
     ++stats_.duplicates;
@@ -84,40 +91,47 @@ void ScanAssembler::place(const AzimuthSlot& slot, std::uint32_t index) {
   }
   if (b.received > 0 && index < b.max_index) ++stats_.out_of_order;
   std::uint8_t* row = &b.bins[static_cast<std::size_t>(index) * max_bins_];
-  const std::uint32_t n = std::min(slot.bin_count, geometry_.bins);
-  std::memcpy(row, slot.bins, n);
+  const std::uint32_t n = std::min(p.bin_count, geometry_.bins);
+  if (n > 0) std::memcpy(row, p.bins, n);
   if (n < geometry_.bins) std::memset(row + n, 0, geometry_.bins - n);  // short packet: no returns
-  b.angle[index] = cfear::encoder_to_radians(slot.encoder_ticks, geometry_.encoder_size);
-  b.stamp[index] = slot.stamp_ns;
+  b.angle[index] = cfear::encoder_to_radians(p.encoder_ticks, geometry_.encoder_size);
+  b.stamp[index] = p.stamp_ns;
+  b.ticks[index] = p.encoder_ticks;
   b.present[index] = 1;
   b.max_index = b.received == 0 ? index : std::max(b.max_index, index);
   ++b.received;
-  b.last_recv_ns = std::max(b.last_recv_ns, slot.recv_ns);
+  b.last_recv_ns = std::max(b.last_recv_ns, p.recv_ns);
 }
 
-std::size_t ScanAssembler::add(const AzimuthSlot& slot) {
+std::size_t ScanAssembler::end_partial() {
   std::size_t emitted = 0;
-  if (slot.kind != AzimuthSlot::Kind::Azimuth) {
-    if (open_) finish_scan(emitted, false);
-    expect_start_ = false;
-    if (slot.kind == AzimuthSlot::Kind::Geometry) {
-      // A new connection: sweep counters are compared within one connection only (across a
-      // reconnect the radar kept counting; a long gap resets the estimator by time instead).
-      have_sweep_ = false;
-      const Geometry& g = slot.geometry;
-      geometry_ = (g.azimuths <= max_azimuths_ && g.bins <= max_bins_ && g.encoder_size > 0) ? g : Geometry{};
-    }
-    return emitted;
-  }
+  if (open_) finish_scan(emitted, false);
+  expect_start_ = false;
+  return emitted;
+}
+
+std::size_t ScanAssembler::set_geometry(const Geometry& g) {
+  const std::size_t emitted = end_partial();
+  // A new connection: sweep counters are compared within one connection only (across a
+  // reconnect the radar kept counting; a long gap resets the estimator by time instead).
+  have_sweep_ = false;
+  geometry_ = (g.azimuths <= max_azimuths_ && g.bins <= max_bins_ && g.encoder_size > 0) ? g : Geometry{};
+  return emitted;
+}
+
+std::size_t ScanAssembler::disconnect() { return end_partial(); }
+
+std::size_t ScanAssembler::add(const AzimuthPacket& p) {
+  std::size_t emitted = 0;
   ++stats_.azimuths;
-  if (open_) buffers_[current_].overflow_losses += slot.dropped_before;
-  else pending_overflow_ += slot.dropped_before;
+  if (open_) buffers_[current_].overflow_losses += p.dropped_before;
+  else pending_overflow_ += p.dropped_before;
   const std::uint32_t n = geometry_.azimuths;
   if (n == 0) {
     ++stats_.before_geometry;
     return emitted;
   }
-  if (slot.bin_count > max_bins_) {
+  if (p.bin_count > max_bins_) {
     ++stats_.over_capacity;
     return emitted;
   }
@@ -126,30 +140,30 @@ std::size_t ScanAssembler::add(const AzimuthSlot& slot) {
   // small step back is a late packet; anything else is a radar restart.
   bool stepped_back = false;  // an older packet than the newest seen: may belong to a finished scan
   if (have_sweep_) {
-    const auto delta = static_cast<std::uint16_t>(slot.sweep_counter - last_sweep_);
-    // Azimuths the rx thread dropped (full ring) still advanced the radar's counter.
-    const std::uint32_t window = std::min<std::uint32_t>(2 * n + slot.dropped_before, 32767);
+    const auto delta = static_cast<std::uint16_t>(p.sweep_counter - last_sweep_);
+    // Azimuths the producer dropped (full ring) still advanced the radar's counter.
+    const std::uint32_t window = std::min<std::uint32_t>(2 * n + p.dropped_before, 32767);
     if (delta == 0) {
       ++stats_.duplicates;
       return emitted;
     }
     if (delta <= window) {
-      last_sweep_ = slot.sweep_counter;
+      last_sweep_ = p.sweep_counter;
     } else if (delta < 65536U - window) {
       ++stats_.sweep_resets;
       if (open_) finish_scan(emitted, true);
       pending_reset_ = true;
       expect_start_ = false;
-      last_sweep_ = slot.sweep_counter;
+      last_sweep_ = p.sweep_counter;
     } else {
       stepped_back = true;
     }
   } else {
     have_sweep_ = true;
-    last_sweep_ = slot.sweep_counter;
+    last_sweep_ = p.sweep_counter;
   }
 
-  const std::uint64_t ticks = slot.encoder_ticks % geometry_.encoder_size;
+  const std::uint64_t ticks = p.encoder_ticks % geometry_.encoder_size;
   const auto index = static_cast<std::uint32_t>(
       ((ticks * n + geometry_.encoder_size / 2) / geometry_.encoder_size) % n);
   const std::uint32_t half = n / 2;
@@ -171,7 +185,7 @@ std::size_t ScanAssembler::add(const AzimuthSlot& slot) {
     start_scan(pending_reset_);
     pending_reset_ = false;
   }
-  place(slot, index);
+  place(p, index);
   if (index == n - 1) {
     finish_scan(emitted, false);
     expect_start_ = true;
@@ -179,4 +193,4 @@ std::size_t ScanAssembler::add(const AzimuthSlot& slot) {
   return emitted;
 }
 
-}  // namespace cfear::daemon
+}  // namespace cfear::assembly
