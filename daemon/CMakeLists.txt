@@ -19,7 +19,9 @@ cfear_warnings(cfear_daemon_config)
 find_package(Threads REQUIRED)
 add_library(cfear_daemon
   src/daemon.cpp
+  src/ring_feeder.cpp
   src/rx_worker.cpp
+  src/capture_rx_worker.cpp
   src/odometry_worker.cpp
   src/output_worker.cpp
   src/events.cpp
@@ -32,7 +34,7 @@ target_include_directories(cfear_daemon PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cfear_daemon
   PUBLIC cfear_daemon_config cfear::assembly cfear_spsc_ring cfear::core cfear::firmware_if
-         cfear_can_drivers cfear_gpio cfear_navtech_client Threads::Threads
+         cfear_can_drivers cfear_gpio cfear_navtech_client cfear::capture Threads::Threads
   PRIVATE spdlog::spdlog PkgConfig::SYSTEMD)
 cfear_warnings(cfear_daemon)
 

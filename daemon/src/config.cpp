@@ -216,6 +216,10 @@ DaemonConfig parse_config(std::string_view text, std::string_view source) {
 
   {
     TableReader r(subtable(root, "radar", source), "radar.", source);
+    r.string("source", c.radar.source, {"tcp", "capture"});
+    r.string("capture", c.radar.capture);
+    r.real("capture_speed", c.radar.capture_speed, 0.0, 1000.0);
+    r.boolean("exit_at_end", c.radar.exit_at_end);
     r.string("address", c.radar.address);
     r.uint("port", c.radar.port, 1, 65535);
     r.uint("connect_timeout_ms", c.radar.connect_timeout_ms, 1, 600000);
@@ -224,6 +228,8 @@ DaemonConfig parse_config(std::string_view text, std::string_view source) {
     r.uint("reconnect_max_ms", c.radar.reconnect_max_ms, 1, 3600000);
     r.finish();
     if (c.radar.address.empty()) throw ConfigError(std::string(source) + ": radar.address: must not be empty");
+    if (c.radar.from_capture() && c.radar.capture.empty())
+      throw ConfigError(std::string(source) + ": radar.capture: required when radar.source = \"capture\"");
     if (c.radar.reconnect_max_ms < c.radar.reconnect_min_ms)
       throw ConfigError(std::string(source) + ": radar.reconnect_max_ms: must be >= radar.reconnect_min_ms");
   }

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <thread>
 
+#include "cfear/capture/capture_source.hpp"
 #include "cfear/daemon/events.hpp"
 #include "cfear/daemon/notify.hpp"
 #include "shared.hpp"
@@ -52,6 +53,24 @@ void apply_realtime(std::thread& t, const char* name, const RealtimeConfig& rt) 
   }
 }
 
+// radar.source = "capture": checks the file the way `cfear replay --capture` reads it (so a
+// missing, empty or non-radar file is a start-up error), then opens its byte stream.
+std::unique_ptr<cfear::capture::ByteStream> open_capture(const DaemonConfig& config) {
+  const std::string& path = config.radar.capture;
+  try {
+    cfear::capture::CaptureOptions options;
+    options.radar_port = config.radar.port;
+    const cfear::capture::CaptureSource probe(path, options);
+    if (probe.assumed_configuration())
+      throw StartError("radar.capture " + path +
+                       ": no configuration message before the first FFT packet (a capture begun mid-stream); "
+                       "cfeard needs the radar's configuration (cfear replay --capture can assume one)");
+    return cfear::capture::open_byte_stream(path, config.radar.port);
+  } catch (const cfear::datasets::SourceError& e) {
+    throw StartError(std::string("radar.capture: ") + e.what());
+  }
+}
+
 }  // namespace
 
 struct Daemon::Impl {
@@ -89,7 +108,8 @@ struct Daemon::Impl {
         throw StartError(e.what());
       }
     }
-    rx = make_rx_worker(shared);
+    rx = config.radar.from_capture() ? make_capture_rx_worker(shared, open_capture(config)) : make_rx_worker(shared);
+    shared.lossless.store(config.radar.lossless());
     odometry = make_odometry_worker(shared);
     output = make_output_worker(shared, std::move(res));
   }
@@ -148,14 +168,21 @@ struct Daemon::Impl {
     RateLimiter stall_limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
     const std::int64_t status_ns = static_cast<std::int64_t>(config.supervision.status_interval_ms) * 1'000'000;
     const std::int64_t ping_ns = notifier.watchdog_ns() / 2;
-    log.info("cfeard started: radar {}:{}, preset {}, {} CAN sink(s), watchdog {}", config.radar.address,
-             config.radar.port, config.estimator.preset, config.can.sinks.size(),
-             ping_ns > 0 ? ms(notifier.watchdog_ns()) : std::string("off"));
+    const std::string input =
+        config.radar.from_capture()
+            ? fmt::format("capture {} at {}", config.radar.capture,
+                          config.radar.capture_speed > 0 ? fmt::format("{}x real time", config.radar.capture_speed)
+                                                         : std::string("full speed"))
+            : fmt::format("radar {}:{}", config.radar.address, config.radar.port);
+    log.info("cfeard started: {}, preset {}, {} CAN sink(s), watchdog {}", input, config.estimator.preset,
+             config.can.sinks.size(), ping_ns > 0 ? ms(notifier.watchdog_ns()) : std::string("off"));
     // Up and publishing status: the radar's presence is a state, not a start condition.
     notifier.status(status_line());
     notifier.ready();
     std::int64_t next_status = t0 + status_ns, next_ping = t0, next_log = t0 + 10 * status_ns;
+    const bool exit_at_end = config.radar.from_capture() && config.radar.exit_at_end;
     while (!stop_requested.load()) {
+      if (exit_at_end && shared.output_done.load(std::memory_order_acquire)) break;  // capture fully replayed
       sleep_ns(kTickNs);
       const std::int64_t now = mono_ns();
       drain_events(shared.rx_events, limiter, log, now);
@@ -187,7 +214,7 @@ struct Daemon::Impl {
     drain_events(shared.odometry_events, limiter, log, now);
     log.info("cfeard stopped: {}", status_line());
     log.flush();
-    return 0;
+    return shared.input_failed.load() ? 1 : 0;
   }
 
   DaemonConfig config;

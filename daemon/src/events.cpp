@@ -36,7 +36,7 @@ namespace {
 // Events that are always logged (state changes a user must see) vs. repeatable warnings.
 bool always(EventKind k) {
   return k == EventKind::Connected || k == EventKind::ConfigAccepted || k == EventKind::ConfigRejected ||
-         k == EventKind::SweepReset;
+         k == EventKind::SweepReset || k == EventKind::CaptureEnded || k == EventKind::CaptureFailed;
 }
 
 void log_one(spdlog::logger& log, const Event& e, std::uint64_t suppressed) {
@@ -54,7 +54,9 @@ void log_one(spdlog::logger& log, const Event& e, std::uint64_t suppressed) {
     case EventKind::RingFull:
       log.warn("rx: ring full, {} dropped (odometry behind){}", text[0] != '\0' ? text : "azimuth", more);
       break;
-    case EventKind::Fft16Bit: log.warn("radar: 16-bit FFT data is not supported, packet dropped{}", more); break;
+    case EventKind::Fft16Bit:
+      log.info("radar: 16-bit FFT data: reduced to its top 8 bits (counted in fft_16bit){}", more);
+      break;
     case EventKind::FftOverCapacity:
       log.warn("radar: FFT packet with {} bins over the configured {} bins, dropped{}", e.a, e.b, more);
       break;
@@ -71,6 +73,10 @@ void log_one(spdlog::logger& log, const Event& e, std::uint64_t suppressed) {
     case EventKind::EstimatorReset:
       log.warn("estimator reset: {:.0f} ms gap between scans{}", static_cast<double>(e.a) * 1e-6, more);
       break;
+    case EventKind::CaptureEnded:
+      log.info("capture: end of the file after {} bytes{}{}", e.a, text[0] != '\0' ? ": " : "", text);
+      break;
+    case EventKind::CaptureFailed: log.error("capture: {}; input stopped here", text); break;
     case EventKind::Count: break;
   }
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cfear/assembly/reset_rule.hpp"
 #include "cfear/assembly/scan_assembler.hpp"
 #include "cfear/odometry.hpp"
 #include "shared.hpp"
@@ -26,7 +27,7 @@ class OdometryWorker final : public Worker {
                    s.config.assembly.max_missing_share),
         odometry_(s.config.estimator.core),
         budget_ns_(static_cast<std::int64_t>(s.config.budget.budget_ms * 1e6)),
-        reset_gap_ns_(static_cast<std::int64_t>(s.config.assembly.reset_gap_ms) * 1'000'000) {}
+        resets_(static_cast<std::int64_t>(s.config.assembly.reset_gap_ms) * 1'000'000) {}
 
   void run() override {
     while (!s_.stop.load(std::memory_order_relaxed)) {
@@ -38,6 +39,13 @@ class OdometryWorker final : public Worker {
       const std::uint32_t ticket = s_.azimuths_bell.ticket();
       const AzimuthSlot* slot = s_.azimuths.front();
       if (slot == nullptr) {
+        // File source: rx set input_ended after its last slot, so an empty ring seen after
+        // input_ended means every scan has been handled.
+        if (s_.input_ended.load(std::memory_order_acquire) && s_.azimuths.front() == nullptr &&
+            !s_.odometry_done.load(std::memory_order_relaxed)) {
+          s_.odometry_done.store(true, std::memory_order_release);
+          s_.results_bell.ring();
+        }
         s_.azimuths_bell.wait(ticket, kWaitNs);  // rx rings at the end of each rotation
         continue;
       }
@@ -81,20 +89,25 @@ class OdometryWorker final : public Worker {
       s_.odometry_event(Event::make(EventKind::ScanOverflow, 0, 0, "azimuths lost to a full receive ring"));
       return;
     }
-    // Back-pressure: a whole newer rotation is already waiting, so this one is stale.
-    if (s_.azimuths.size() >= scan.expected) {
+    // Back-pressure: a whole newer rotation is already waiting, so this one is stale (not when
+    // replaying a capture as fast as possible: there, rx waits for us instead).
+    if (!s_.lossless.load(std::memory_order_relaxed) && s_.azimuths.size() >= scan.expected) {
       bump(s_.counters.dropped_overflow);
       s_.odometry_event(Event::make(EventKind::ScanOverflow, 0, 0, "odometry behind: oldest scan dropped"));
       return;
     }
     const std::int64_t stamp = cfear::reference_time_ns(scan.view);
-    if (scan.reset) {
-      odometry_.reset();
-      bump(s_.counters.estimator_resets);
-    } else if (have_last_ && std::llabs(stamp - last_stamp_) > reset_gap_ns_) {
-      odometry_.reset();
-      bump(s_.counters.estimator_resets);
-      s_.odometry_event(Event::make(EventKind::EstimatorReset, stamp - last_stamp_));
+    switch (resets_.before(stamp, scan.reset)) {
+      case assembly::ResetRule::Reason::None: break;
+      case assembly::ResetRule::Reason::Restart:  // logged as SweepReset by publish_assembler_stats
+        odometry_.reset();
+        bump(s_.counters.estimator_resets);
+        break;
+      case assembly::ResetRule::Reason::Gap:
+        odometry_.reset();
+        bump(s_.counters.estimator_resets);
+        s_.odometry_event(Event::make(EventKind::EstimatorReset, stamp - resets_.last_ns()));
+        break;
     }
     const std::int64_t t0 = mono_ns();
     const cfear::Result& r = odometry_.process(scan.view);
@@ -107,8 +120,7 @@ class OdometryWorker final : public Worker {
       s_.odometry_event(Event::make(EventKind::ScanInvalid, 0, 0, cfear::to_string(r.input_error)));
       return;
     }
-    have_last_ = true;
-    last_stamp_ = stamp;
+    resets_.processed(stamp);
     if (took > budget_ns_) {
       bump(s_.counters.dropped_over_budget);
       s_.odometry_event(Event::make(EventKind::ScanOverBudget, took, budget_ns_));
@@ -141,11 +153,9 @@ class OdometryWorker final : public Worker {
   ScanAssembler assembler_;
   cfear::Odometry odometry_;
   std::int64_t budget_ns_;
-  std::int64_t reset_gap_ns_;
+  assembly::ResetRule resets_;
   std::uint64_t sweep_resets_ = 0;
   std::uint64_t sequence_ = 0;
-  bool have_last_ = false;
-  std::int64_t last_stamp_ = 0;
 };
 
 }  // namespace

@@ -82,6 +82,12 @@ class OutputWorker final : public Worker {
         s_.results.pop();
         continue;
       }
+      if (s_.odometry_done.load(std::memory_order_acquire) && s_.results.front() == nullptr &&
+          !s_.output_done.load(std::memory_order_relaxed)) {
+        // File source: odometry handled the last scan and every result is published.
+        for (auto& sink : res_.sinks) sink->flush();
+        s_.output_done.store(true, std::memory_order_release);
+      }
       if (now - last_set_ns_ >= 2 * kCycleNs && now - last_status_ns_ >= kCycleNs) status_only(now);
       update_fault(now);
       s_.results_bell.wait(ticket, kWaitNs);

@@ -19,10 +19,11 @@ PoseFile::~PoseFile() {
 void PoseFile::write(std::int64_t stamp_ns, const cfear::Pose2& p) noexcept {
   const double c = std::cos(p.yaw), s = std::sin(p.yaw);
   if (format_ == Format::Tum) {
-    std::fprintf(file_, "%lld.%09lld %.6f %.6f 0 0 0 %.9f %.9f\n", static_cast<long long>(stamp_ns / 1'000'000'000),
+    // Full precision (as `cfear replay` writes), so replays can be compared pose for pose.
+    std::fprintf(file_, "%lld.%09lld %.12g %.12g 0 0 0 %.12g %.12g\n", static_cast<long long>(stamp_ns / 1'000'000'000),
                  static_cast<long long>(stamp_ns % 1'000'000'000), p.x, p.y, std::sin(p.yaw / 2), std::cos(p.yaw / 2));
   } else {
-    std::fprintf(file_, "%.9f %.9f 0 %.6f %.9f %.9f 0 %.6f 0 0 1 0\n", c, -s, p.x, s, c, p.y);
+    std::fprintf(file_, "%.12g %.12g 0 %.12g %.12g %.12g 0 %.12g 0 0 1 0\n", c, -s, p.x, s, c, p.y);
   }
   std::fflush(file_);
 }

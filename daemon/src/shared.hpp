@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "cfear/capture/byte_stream.hpp"
 #include "cfear/daemon/azimuth_slot.hpp"
 #include "cfear/daemon/config.hpp"
 #include "cfear/daemon/counters.hpp"
@@ -58,6 +59,14 @@ struct Shared {
   Counters counters;
   DaemonHooks hooks;
   std::atomic<bool> stop{false};
+  // File source, end of input, in pipeline order (each set with release after the stage
+  // before it is drained): rx pushed its last slot; odometry handled it; output published all.
+  std::atomic<bool> input_ended{false}, odometry_done{false}, output_done{false};
+  std::atomic<bool> input_failed{false};  // the capture became unreadable part-way
+  // Nothing may be dropped for being late (a capture replayed as fast as odometry goes): rx
+  // waits for ring space and odometry keeps stale scans. Set before the threads start, or by
+  // rx for a capture without receive stamps.
+  std::atomic<bool> lossless{false};
   Heartbeat rx_beat, odometry_beat, output_beat;
 
   std::vector<std::uint8_t> arena;      // bins of every azimuth slot
@@ -93,6 +102,7 @@ struct OutputResources {
 };
 
 std::unique_ptr<Worker> make_rx_worker(Shared& shared);
+std::unique_ptr<Worker> make_capture_rx_worker(Shared& shared, std::unique_ptr<cfear::capture::ByteStream> stream);
 std::unique_ptr<Worker> make_odometry_worker(Shared& shared);
 std::unique_ptr<Worker> make_output_worker(Shared& shared, OutputResources resources);
 

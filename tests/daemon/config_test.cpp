@@ -63,7 +63,14 @@ budget_ms = 42.5
 )");
   CHECK(c.radar.address == "10.0.0.5");
   CHECK(c.radar.port == 7000);
+  CHECK_FALSE(c.radar.from_capture());
   CHECK(c.capacity.max_bins == 3800);
+  const auto f = parse_config("[radar]\nsource = \"capture\"\ncapture = \"/x.pcap\"\ncapture_speed = 0\n"
+                              "exit_at_end = false\n");
+  CHECK(f.radar.from_capture());
+  CHECK(f.radar.capture == "/x.pcap");
+  CHECK(f.radar.lossless());
+  CHECK_FALSE(f.radar.exit_at_end);
   CHECK(c.estimator.core.capacity.max_bins == 3800);
   CHECK(c.estimator.core.filter.k == 20);
   CHECK(c.estimator.core.filter.z_min == 55.0);
@@ -126,6 +133,15 @@ TEST_CASE("errors name the key and the line") {
   SECTION("syntax error") {
     CHECK_THAT(error_of("[radar\nport = 1\n"), Catch::Contains("test.toml:1"));
   }
+  SECTION("file source") {
+    CHECK_THAT(error_of("[radar]\nsource = \"file\"\n"),
+               Catch::Contains("test.toml:2") && Catch::Contains("radar.source") && Catch::Contains("capture"));
+    CHECK_THAT(error_of("[radar]\nsource = \"capture\"\n"),
+               Catch::Contains("radar.capture: required when radar.source = \"capture\""));
+    CHECK_THAT(error_of("[radar]\ncapture_speed = -1\n"),
+               Catch::Contains("radar.capture_speed") && Catch::Contains("out of range"));
+    CHECK_THAT(error_of("[radar]\nexit_at_end = 1\n"), Catch::Contains("radar.exit_at_end"));
+  }
   SECTION("bad choice") {
     CHECK_THAT(error_of("[log]\nlevel = \"loud\"\n"), Catch::Contains("log.level") && Catch::Contains("warn"));
   }
@@ -139,6 +155,10 @@ TEST_CASE("config/cfeard.toml documents every key and loads to the built-in defa
   const auto d = cfear::daemon::default_config();
   CHECK(c.radar.address == d.radar.address);
   CHECK(c.radar.port == d.radar.port);
+  CHECK(c.radar.source == d.radar.source);
+  CHECK(c.radar.capture == d.radar.capture);
+  CHECK(c.radar.capture_speed == d.radar.capture_speed);
+  CHECK(c.radar.exit_at_end == d.radar.exit_at_end);
   CHECK(c.capacity.max_bins == d.capacity.max_bins);
   CHECK(c.budget.budget_ms == d.budget.budget_ms);
   CHECK(c.assembly.max_missing_share == d.assembly.max_missing_share);

@@ -12,7 +12,7 @@ add_library(cfear_cli STATIC
   eval_command.cpp
 )
 target_include_directories(cfear_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cfear_cli PUBLIC cfear::core cfear::datasets cfear::eval CLI11::CLI11)
+target_link_libraries(cfear_cli PUBLIC cfear::core cfear::datasets cfear::capture cfear::assembly cfear::eval CLI11::CLI11)
 cfear_warnings(cfear_cli)
 
 # `cfear can-decode` (written with drivers/can) needs the CAN drivers and firmware_if.

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <ostream>
 
+#include "cfear/assembly/reset_rule.hpp"
+#include "cfear/capture/capture_source.hpp"
 #include "cfear/odometry.hpp"
 #include "replay_writer.hpp"
 #include "stage_clock.hpp"
@@ -86,6 +88,8 @@ ReplaySummary run_replay(const ReplayOptions& options, std::ostream& log) {
   Progress progress(log, options.progress, options.max_scans ? options.max_scans : source->size_hint());
   datasets::OwnedScan scan;
   Status last = Status::Initialising;
+  const bool capture = options.source.kind == DatasetKind::Capture;
+  assembly::ResetRule resets(static_cast<std::int64_t>(options.reset_gap_ms) * 1'000'000);
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t index = 0; options.max_scans == 0 || index < options.max_scans; ++index) {
     const auto read_start = std::chrono::steady_clock::now();
@@ -103,7 +107,12 @@ ReplaySummary run_replay(const ReplayOptions& options, std::ostream& log) {
     if (!more) break;
     const double read_ms = Seconds(std::chrono::steady_clock::now() - read_start).count() * 1e3;
     const auto view = scan.view();
+    if (capture && resets.before(reference_time_ns(view), scan.restart) != assembly::ResetRule::Reason::None) {
+      odometry.reset();
+      ++summary.resets;
+    }
     const Result& result = odometry.process(view);
+    if (result.status != Status::InvalidInput) resets.processed(reference_time_ns(view));
     const std::int64_t stamp = result.stamp_ns != 0 ? result.stamp_ns : reference_time_ns(view);
     writer.write_pose(result, stamp);
     writer.write_row(index, scan.scan_stamp_ns, &result, read_ms, "");
@@ -115,6 +124,14 @@ ReplaySummary run_replay(const ReplayOptions& options, std::ostream& log) {
   }
   writer.flush();
   progress.finish(summary.scans + summary.dropped, summary, last);
+  if (const auto* c = dynamic_cast<const capture::CaptureSource*>(source.get())) {
+    for (const std::string& note : c->notes()) log << "replay: note: " << note << '\n';
+    const capture::CaptureStats st = c->stats();
+    log << "replay: capture (" << capture::to_string(c->format()) << "): " << st.rotations.scans << " scans, "
+        << st.rotations.dropped_incomplete << " incomplete dropped, " << st.rotations.missing_azimuths
+        << " azimuths missing, " << st.rotations.sweep_resets << " radar restarts, " << summary.resets
+        << " estimator resets, " << st.fft_16bit << " 16-bit packets reduced to 8 bits\n";
+  }
   summary.wall_s = Seconds(std::chrono::steady_clock::now() - start).count();
   if (!totals.empty()) {
     auto middle = totals.begin() + static_cast<std::ptrdiff_t>(totals.size() / 2);

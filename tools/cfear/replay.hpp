@@ -21,7 +21,7 @@ struct ReplayError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class DatasetKind { Oxford, Boreas, MulranPolar, MulranRay, PolarPng };
+enum class DatasetKind { Oxford, Boreas, MulranPolar, MulranRay, PolarPng, Capture };
 
 struct SourceOptions {
   DatasetKind kind = DatasetKind::Oxford;
@@ -31,6 +31,9 @@ struct SourceOptions {
   std::optional<double> range_resolution_m;
   std::optional<double> range_offset_m;
   datasets::PolarPngOptions polar;  // --polar only (layout, azimuths, timestamps, rotation)
+  // --capture only: pcap radar port, cfeard's assembly.max_missing_share.
+  std::uint16_t radar_port = 6317;
+  double max_missing_share = 0.05;
 };
 
 struct ReplayOptions {
@@ -43,11 +46,15 @@ struct ReplayOptions {
   std::size_t max_scans = 0;                       // 0 = all
   bool skip_bad_scans = false;                     // unreadable scan: count as dropped, go on
   bool progress = true;
+  // --capture: reset the estimator as cfeard does (radar restart; a gap over this between
+  // processed scans, cfeard's assembly.reset_gap_ms), so poses equal the daemon's.
+  std::uint32_t reset_gap_ms = 1500;
 };
 
 struct ReplaySummary {
   std::size_t scans = 0;       // processed by the estimator
   std::size_t dropped = 0;     // unreadable, skipped with --skip-bad
+  std::size_t resets = 0;      // estimator resets (--capture: restarts and gaps)
   std::size_t ok = 0, initialising = 0, degraded = 0, prediction_only = 0, invalid_input = 0;
   double median_total_ms = 0.0;
   double wall_s = 0.0;
@@ -60,6 +67,7 @@ std::unique_ptr<datasets::RadarSource> open_source(const SourceOptions& options)
 Config make_config(const ReplayOptions& options, const datasets::SensorInfo& sensor);
 
 // Throws ReplayError (bad options, config, output folder) or datasets::SourceError (bad input).
+// A capture's notes (CaptureSource::notes()) are written to `log` at the end.
 ReplaySummary run_replay(const ReplayOptions& options, std::ostream& log);
 
 // Output file names inside out_dir.

@@ -65,6 +65,8 @@ void add_replay_command(CLI::App& app) {
                                           "MulRan ray CSV file or folder of them");
   group->add_option_function<std::string>("--polar", set_source(DatasetKind::PolarPng),
                                           "Folder of metadata-free polar PNGs (see --polar-* options)");
+  group->add_option_function<std::string>("--capture", set_source(DatasetKind::Capture),
+                                          "Radar capture: native (cfear record), pcap/pcapng or .colraw (auto-detected)");
   group->require_option(0, 1);
 
   cmd->add_option("--out", options->out_dir, "Output folder (created if missing)");
@@ -98,6 +100,15 @@ void add_replay_command(CLI::App& app) {
   cmd->add_flag("--polar-stamp-last", src.polar.stamp_is_last_azimuth,
                 "--polar: a file's stamp is its last azimuth's (default: first)");
 
+  cmd->add_option("--radar-port", src.radar_port, "--capture pcap: TCP port of the radar")->capture_default_str();
+  cmd->add_option("--max-missing-share", src.max_missing_share,
+                  "--capture: a scan missing more of its azimuths is dropped (cfeard assembly.max_missing_share)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.9));
+  cmd->add_option("--reset-gap-ms", options->reset_gap_ms,
+                  "--capture: a gap between scans over this resets the estimator (cfeard assembly.reset_gap_ms)")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 600000));
   cmd->add_option("--max-scans", options->max_scans, "Stop after this many scans (0 = all)");
   cmd->add_flag("--skip-bad", options->skip_bad_scans,
                 "Count an unreadable scan as dropped and go on (default: stop with an error)");
@@ -113,7 +124,7 @@ void add_replay_command(CLI::App& app) {
         return;
       }
       if (options->source.path.empty())
-        throw ReplayError("no input: give one of --oxford, --boreas, --mulran, --mulran-ray, --polar");
+        throw ReplayError("no input: give one of --oxford, --boreas, --mulran, --mulran-ray, --polar, --capture");
       if (options->out_dir.empty()) throw ReplayError("--out DIR is required");
       const ReplaySummary s = run_replay(*options, std::cerr);
       std::fprintf(stderr,

@@ -1,4 +1,5 @@
 // Which RadarSource a replay reads, with the command line's geometry overrides applied.
+#include "cfear/capture/capture_source.hpp"
 #include "replay.hpp"
 
 namespace cfear::cli {
@@ -45,6 +46,12 @@ std::unique_ptr<datasets::RadarSource> open_source(const SourceOptions& o) {
       options.range_resolution_m = o.range_resolution_m.value_or(options.range_resolution_m);
       options.range_offset_m = o.range_offset_m.value_or(options.range_offset_m);
       return open_polar_png(o.path, options);
+    }
+    case DatasetKind::Capture: {
+      capture::CaptureOptions options;
+      options.radar_port = o.radar_port;
+      options.max_missing_share = o.max_missing_share;
+      return std::make_unique<capture::CaptureSource>(o.path, options);
     }
   }
   throw ReplayError("unknown dataset kind");

@@ -13,12 +13,20 @@
 namespace cfear::daemon {
 
 struct RadarConfig {
+  std::string source = "tcp";               // "tcp": the radar; "capture": replay the file `capture`
+  std::string capture;                      // native capture, pcap/pcapng (TCP port `port`) or .colraw
+  double capture_speed = 1.0;               // x real time by the capture's receive stamps; 0: as fast as odometry
+  bool exit_at_end = true;                  // capture: stop (exit 0) once its last scan is published
   std::string address = "127.0.0.1";
   std::uint16_t port = 6317;
   std::uint32_t connect_timeout_ms = 2000;
   std::uint32_t silence_timeout_ms = 1000;  // no bytes for this long: reconnect
   std::uint32_t reconnect_min_ms = 100;     // first back-off delay, doubled per failure
   std::uint32_t reconnect_max_ms = 5000;    // back-off cap
+
+  bool from_capture() const noexcept { return source == "capture"; }
+  // capture_speed 0: nothing may be dropped for being late (rx waits for ring space).
+  bool lossless() const noexcept { return from_capture() && capture_speed == 0.0; }
 };
 
 struct CapacityConfig {

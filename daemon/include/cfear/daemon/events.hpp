@@ -17,6 +17,7 @@ enum class EventKind : std::uint8_t {
   Connected, ConnectFailed, Disconnected, Silence, ConfigAccepted, ConfigRejected,
   MessageRejected, RingFull, Fft16Bit, FftOverCapacity,
   ScanIncomplete, ScanOverflow, ScanOverBudget, ScanInvalid, SweepReset, EstimatorReset,
+  CaptureEnded, CaptureFailed,  // file source: end of the capture (a = bytes), unreadable data
   Count
 };
 
