@@ -16,3 +16,15 @@ cfear_add_test(cfeard_process_test SOURCES cfeard_process_test.cpp
 target_compile_definitions(cfeard_process_test PRIVATE CFEARD_PATH="$<TARGET_FILE:cfeard>")
 add_dependencies(cfeard_process_test cfeard)
 cfear_add_test(daemon_events_test SOURCES events_test.cpp LIBS cfear_daemon LABELS unit)
+
+# The file source as a real process, against `cfear replay --capture` (needs the capture
+# library and the cfear tool).
+if(TARGET cfear::capture AND TARGET cfear)
+  pkg_check_modules(PCAP_DAEMON_TEST REQUIRED IMPORTED_TARGET libpcap)
+  cfear_add_test(cfeard_capture_test SOURCES cfeard_capture_test.cpp
+                 LIBS cfear::capture cfear::firmware_if PkgConfig::PCAP_DAEMON_TEST
+                 LABELS integration TIMEOUT 300)
+  target_compile_definitions(cfeard_capture_test PRIVATE CFEARD_PATH="$<TARGET_FILE:cfeard>"
+                             CFEAR_CLI="$<TARGET_FILE:cfear>")
+  add_dependencies(cfeard_capture_test cfeard cfear)
+endif()

@@ -222,6 +222,9 @@ struct FakeRadar::Impl {
       if ((o.max_scans == 0 || pass_scans < o.max_scans) && source->next(scan)) {
         if (scan.azimuths == 0 || scan.encoder_ticks.size() < scan.azimuths) continue;
         if (pass_scans == 0) pass_first_stamp = scan.stamp_ns.empty() ? 0 : scan.stamp_ns[0];
+        // The source's radar restarted before this scan (a capture): jump the sweep counter by
+        // half its range, which a client's assembler reads as a restart, as it did the original.
+        if (scan.restart) sweep = static_cast<std::uint16_t>(sweep + 32768);
         ++pass_scans;
         ++stats.scans;
         row = 0;
