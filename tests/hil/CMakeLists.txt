@@ -29,3 +29,16 @@ if(TARGET cfeard AND TARGET cfear::sim AND TARGET cfear::eval AND TARGET cfear_d
     HIL_DIR="${CMAKE_CURRENT_SOURCE_DIR}" SERVE_CLI="$<TARGET_FILE:cfear_serve_cli>" CFEARD="$<TARGET_FILE:cfeard>")
   add_dependencies(test_e2e_loopback cfear_serve_cli cfeard)
 endif()
+
+# One capture through serve+cfeard (TCP), cfear replay --capture and cfeard's file source:
+# identical poses (real-time TCP path, so label hil: the release tree).
+if(TARGET cfeard AND TARGET cfear AND TARGET cfear::capture)
+  cfear_add_test(test_capture_paths
+    SOURCES test_capture_paths.cpp
+    LIBS cfear::capture cfear::firmware_if cfear::can_drivers
+    LABELS hil TIMEOUT 240)
+  target_compile_definitions(test_capture_paths PRIVATE
+    HIL_DIR="${CMAKE_CURRENT_SOURCE_DIR}" SERVE_CLI="$<TARGET_FILE:cfear_serve_cli>" CFEARD="$<TARGET_FILE:cfeard>"
+    CFEAR_CLI="$<TARGET_FILE:cfear>")
+  add_dependencies(test_capture_paths cfear_serve_cli cfeard cfear)
+endif()
