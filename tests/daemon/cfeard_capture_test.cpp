@@ -160,3 +160,37 @@ TEST_CASE("bad capture files stop cfeard at start-up with exit 78 and say why") 
   }
   refused(dir / "mid.cfcap", "no configuration message before the first FFT packet");
 }
+
+TEST_CASE("a capture cut off or corrupt part-way: the scans before it count, then a clear message") {
+  const fs::path dir = work("broken");
+  const fs::path capture = edited_capture(dir, 3);
+  const fs::path cut = dir / "cut.cfcap", corrupt = dir / "corrupt.cfcap";
+  fs::copy_file(capture, cut);
+  // Inside a record ~30 packets before the end: the last rotation misses 7 % and is dropped.
+  fs::resize_file(cut, fs::file_size(cut) - 30 * 650 - 100);
+  fs::copy_file(capture, corrupt);
+  {  // a record header announcing 4 GB: corruption, not a cut
+    std::ofstream f(corrupt, std::ios::binary | std::ios::app);
+    const char header[12] = {1, 0, 0, 0, 0, 0, 0, 0, '\xF0', '\xFF', '\xFF', '\xFF'};
+    f.write(header, sizeof header);
+  }
+  {
+    ChildProcess daemon({CFEARD_PATH, "--config", config(dir, cut, "capture_speed = 0\n")},
+                        (dir / "cut.log").string());
+    const int rc = daemon.wait(60);
+    INFO(daemon.log());
+    CHECK(rc == 0);  // a truncated file is a normal end (cfear record may have been killed)
+    CHECK_THAT(daemon.log(), Catch::Contains("capture: end of the file") && Catch::Contains("file cut off"));
+    CHECK_THAT(daemon.log(), Catch::Contains("processed=2"));
+  }
+  {
+    ChildProcess daemon({CFEARD_PATH, "--config", config(dir, corrupt, "capture_speed = 0\n")},
+                        (dir / "corrupt.log").string());
+    const int rc = daemon.wait(60);
+    INFO(daemon.log());
+    CHECK(rc == 1);  // the input failed: not a clean end
+    CHECK_THAT(daemon.log(), Catch::Contains("capture: ") && Catch::Contains("corrupt record") &&
+                                 Catch::Contains("input stopped here"));
+    CHECK_THAT(daemon.log(), Catch::Contains("processed=3"));
+  }
+}
