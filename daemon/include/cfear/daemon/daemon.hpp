@@ -1,7 +1,8 @@
 #pragma once
 // cfeard's runtime: three worker threads and a supervisor.
 //
-//   rx thread        Navtech TCP -> decoder -> azimuth ring (never blocks on the ring)
+//   rx thread        Navtech TCP -> decoder -> azimuth ring (never blocks on the ring), or a
+//                    capture file (radar.source = "capture"; capture_speed 0: waits for room)
 //   odometry thread  ring -> scan assembler -> cfear::Odometry -> result ring
 //   output thread    result ring -> CAN sinks, pose file, GPIO
 //   supervisor       (the thread calling run()) heartbeats -> sd_notify WATCHDOG/STATUS,
@@ -47,8 +48,10 @@ class Daemon {
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
 
-  // Starts the threads, sends READY=1, supervises until request_stop(); then STOPPING=1,
-  // joins the threads and returns 0. Throws StartError if real-time options fail.
+  // Starts the threads, sends READY=1, supervises until request_stop() (or, for a capture
+  // with exit_at_end, until its last scan is published); then STOPPING=1, joins the threads
+  // and returns 0 (1 when the capture turned out corrupt part-way). Throws StartError if
+  // real-time options fail.
   int run();
   // Async-signal-safe.
   void request_stop() noexcept;
