@@ -224,3 +224,26 @@ TEST_CASE("CaptureSource refuses files that are not radar captures") {
   write_native(noise, junk, 1000);
   CHECK_THROWS_WITH(CaptureSource(noise), Catch::Contains("no radar data"));
 }
+
+TEST_CASE("a bigger configuration mid-capture resizes the scans; oversized packets are dropped as cfeard does") {
+  const SynthRadar small;
+  SynthRadar big;
+  big.bins = 128;
+  big.t0_ns = small.stamp(2, 0);
+  auto msgs = small.messages(2);
+  msgs.insert(msgs.begin() + 2 + 50, big.fft(0, 50, 50));  // 128 bins while 64 are configured: dropped
+  for (const auto& m : big.messages(2)) msgs.push_back(m);  // a new configuration, counters from 0
+  const auto native = temp_file("resize.cfcap");
+  write_native(native, SynthRadar::concat(msgs), 4096);
+  CaptureSource src(native);
+  const auto scans = read_all(src);
+  REQUIRE(scans.size() == 4);
+  check_scan(small, scans[0], 0);
+  check_scan(small, scans[1], 1);
+  check_scan(big, scans[2], 0);
+  check_scan(big, scans[3], 1);
+  CHECK(src.stats().fft_oversized == 1);
+  CHECK(src.stats().rotations.duplicates == 0);
+  REQUIRE(src.notes().size() == 1);
+  CHECK_THAT(src.notes()[0], Catch::Contains("configuration changed mid-capture"));
+}

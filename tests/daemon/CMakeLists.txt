@@ -28,3 +28,8 @@ if(TARGET cfear::capture AND TARGET cfear)
                              CFEAR_CLI="$<TARGET_FILE:cfear>")
   add_dependencies(cfeard_capture_test cfeard cfear)
 endif()
+if(TARGET cfear::capture)
+  cfear_add_test(daemon_file_source_test SOURCES daemon_file_source_test.cpp
+                 LIBS cfear_daemon cfear::capture cfear::assembly cfear::firmware_if cfear::core Threads::Threads
+                 LABELS concurrency TIMEOUT 300)
+endif()

@@ -194,3 +194,23 @@ TEST_CASE("a capture cut off or corrupt part-way: the scans before it count, the
     CHECK_THAT(daemon.log(), Catch::Contains("processed=3"));
   }
 }
+
+TEST_CASE("replay --reset-gap-ms resets where cfeard's assembly.reset_gap_ms does") {
+  const fs::path dir = work("gap");
+  const fs::path capture = edited_capture(dir, 5);  // scans 250 ms apart, #4 dropped: 4 processed
+  ChildProcess daemon({CFEARD_PATH, "--config",
+                       config(dir, capture, "capture_speed = 0\n[assembly]\nreset_gap_ms = 100\n")},
+                      (dir / "cfeard.log").string());
+  REQUIRE(daemon.wait(120) == 0);
+  INFO(daemon.log());
+  CHECK_THAT(daemon.log(), Catch::Contains("estimator reset: 250 ms gap"));
+  ChildProcess replay({CFEAR_CLI, "replay", "--capture", capture.string(), "--out", (dir / "replay").string(),
+                       "--quiet", "--reset-gap-ms", "100"},
+                      (dir / "replay.log").string());
+  REQUIRE(replay.wait(120) == 0);
+  INFO(replay.log());
+  CHECK_THAT(replay.log(), Catch::Contains("0 radar restarts, 3 estimator resets"));
+  const auto from_daemon = read_tum_poses(dir / "poses.tum");
+  REQUIRE(from_daemon.size() == 4);
+  CHECK(pose_difference(from_daemon, read_tum_poses(dir / "replay" / "poses_tum.txt")) == "");
+}

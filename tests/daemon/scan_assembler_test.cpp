@@ -1,8 +1,10 @@
-// Scan assembly: wrap, gaps, duplicates, out-of-order, late packets, sweep-counter resets.
+// Scan assembly: wrap, gaps, duplicates, out-of-order, late packets, sweep-counter resets;
+// and the estimator reset rule shared by cfeard and replay.
 #include <catch2/catch.hpp>
 
 #include <vector>
 
+#include "cfear/assembly/reset_rule.hpp"
 #include "cfear/assembly/scan_assembler.hpp"
 
 using namespace cfear::assembly;
@@ -206,4 +208,15 @@ TEST_CASE("double buffer: a finished scan stays intact while the next rotation f
   CHECK(row_tag(first, 0) == 0);
   CHECK(first.bins8[1] == 0);  // rotation tag of scan 0, untouched by rotation 1
   CHECK(first.bins8[first.row_stride * 299 + 1] == 0);
+}
+
+TEST_CASE("reset rule: a restart, or a gap over reset_gap between processed scans") {
+  ResetRule rule(1'500'000'000);
+  CHECK(rule.before(1'000'000'000, false) == ResetRule::Reason::None);  // nothing processed yet
+  CHECK(rule.before(1'000'000'000, true) == ResetRule::Reason::Restart);
+  rule.processed(1'000'000'000);
+  CHECK(rule.before(2'500'000'000, false) == ResetRule::Reason::None);  // exactly the gap: kept
+  CHECK(rule.before(2'500'000'001, false) == ResetRule::Reason::Gap);
+  CHECK(rule.before(-600'000'000, false) == ResetRule::Reason::Gap);    // time went back
+  CHECK(rule.before(2'600'000'000, true) == ResetRule::Reason::Restart);
 }
