@@ -25,7 +25,8 @@ struct Counters {
   Counter azimuths_received{0}, ring_full_azimuths{0};
   Counter rotations_lost_rx{0};  // rotations of which no azimuth fitted into the ring (overflow drops)
   Counter messages_rejected{0}, garbage_bytes{0}, resyncs{0};
-  Counter fft_before_config{0}, fft_over_capacity{0}, fft_16bit{0};
+  Counter fft_before_config{0}, fft_over_capacity{0};
+  Counter fft_16bit{0};  // 16-bit FFT packets (type 31), reduced to their top 8 bits and used
   // odometry thread: every finished rotation lands in exactly one of these
   Counter processed{0};
   Counter dropped_incomplete{0}, dropped_overflow{0}, dropped_over_budget{0}, dropped_invalid{0};
