@@ -31,6 +31,7 @@ void check_scans(const fs::path& capture, const SynthRadar& radar, std::uint32_t
   std::size_t bad = 0;
   while (src.next(s)) {
     const std::uint32_t rot = first + n++;
+    REQUIRE(s.azimuths == radar.azimuths);  // nothing may be missing (missing rows are left out)
     for (std::uint32_t a = 0; a < radar.azimuths; ++a)
       bad += !s.valid[a] || s.stamp_ns[a] != radar.stamp(rot, a) || s.bins8[a * radar.bins + 5] != SynthRadar::bin_value(rot, a, 5);
   }

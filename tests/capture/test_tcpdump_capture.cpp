@@ -91,17 +91,16 @@ TEST_CASE("a tcpdump capture of cfear serve on loopback replays to the served sc
   std::uint32_t n = 0;
   std::size_t wrong = 0, missing = 0;
   while (src.next(s)) {
-    // Which rotation: from the stamp of the first valid azimuth.
-    std::uint32_t a0 = 0;
-    while (a0 < radar.azimuths && !s.valid[a0]) ++a0;
-    REQUIRE(a0 < radar.azimuths);
-    const auto rot = static_cast<std::uint32_t>((s.stamp_ns[a0] - radar.t0_ns) / 250'000'000);
-    for (std::uint32_t a = 0; a < radar.azimuths; ++a) {
-      if (!s.valid[a]) {
-        ++missing;
-        continue;
-      }
-      wrong += s.stamp_ns[a] != radar.stamp(rot, a) || s.bins8[a * radar.bins + 7] != SynthRadar::bin_value(rot, a, 7);
+    // Rows are the received azimuths only (missing ones are left out, as cfeard does); which
+    // rotation: from the first row's stamp.
+    REQUIRE(s.azimuths > 0);
+    REQUIRE(s.azimuths <= radar.azimuths);
+    const auto rot = static_cast<std::uint32_t>((s.stamp_ns[0] - radar.t0_ns) / 250'000'000);
+    missing += radar.azimuths - s.azimuths;
+    for (std::uint32_t row = 0; row < s.azimuths; ++row) {
+      const std::uint32_t a = (std::uint32_t{s.encoder_ticks[row]} * radar.azimuths + radar.encoder / 2u) / radar.encoder;
+      wrong += s.stamp_ns[row] != radar.stamp(rot, a) ||
+               s.bins8[row * radar.bins + 7] != SynthRadar::bin_value(rot, a, 7);
     }
     ++n;
   }
