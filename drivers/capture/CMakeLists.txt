@@ -13,6 +13,7 @@ add_library(cfear_capture
   src/tcp_reassembler.cpp
   src/pcap_reader.cpp
   src/colraw_reader.cpp
+  src/capture_format.cpp
   src/capture_source.cpp
 )
 add_library(cfear::capture ALIAS cfear_capture)
