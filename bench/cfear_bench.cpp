@@ -1,6 +1,6 @@
 // cfear-bench: times the CFEAR pipeline per stage on synthetic Oxford-size scans.
 //
-//   cfear-bench [--preset cfear-1] [--sensor cts350x] [--scans 200] [--warmup 10]
+//   cfear-bench [--preset cfeard] [--sensor cts350x] [--scans 200] [--warmup 10]
 //               [--seed 1] [--cpu N] [--clock wall|cpu] [--set key=value ...] [--json FILE]
 //
 // Scans (400 azimuths x 3768 bins of 0.0438 m, 4 Hz) are rendered from a street of walls,
@@ -79,7 +79,7 @@ int usage(const char* why) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string preset_name = "cfear-1";
+  std::string preset_name = "cfeard";
   std::string sensor = "cts350x";
   std::string json_path;
   std::string clock_name = "wall";
