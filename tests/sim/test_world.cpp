@@ -55,15 +55,42 @@ TEST_CASE("world kinds parse by name") {
   CHECK_FALSE(parse_world_kind("moon").has_value());
 }
 
-TEST_CASE("the tunnel is degenerate with only walls parallel to the track") {
+TEST_CASE("the tunnel is nearly degenerate: parallel walls, sparse niches and fixtures") {
   WorldOptions o;
   o.route_length_m = 800.0;
   const World w = make_world(WorldKind::Tunnel, 4, o);
+  double wall_m = 0.0, other_m = 0.0;
+  std::size_t side_faces = 0, fixtures = 0;
   for (const Primitive& p : w.primitives) {
-    REQUIRE(p.shape == Primitive::Shape::Segment);
+    if (p.shape == Primitive::Shape::Circle) {  // a cabinet or sign on the wall
+      CHECK(distance_to_route(w, p.a) == Approx(5.25).margin(0.05));
+      ++fixtures;
+      continue;
+    }
     const Vec2 mid = 0.5 * (p.a + p.b);
-    CHECK(distance_to_route(w, mid) == Approx(5.5).margin(0.05));
+    const double d = distance_to_route(w, mid);
+    const double len = std::hypot(p.b.x - p.a.x, p.b.y - p.a.y);
+    if (d == Approx(5.5).margin(0.05)) {
+      wall_m += len;  // the wall, parallel to the track
+    } else if (d == Approx(6.7).margin(0.05)) {
+      other_m += len;  // a niche's back wall (also parallel, 1.2 m further out)
+    } else {
+      CHECK(d == Approx(6.1).margin(0.05));  // a niche's side face, across the track
+      CHECK(len == Approx(1.2).margin(0.05));
+      other_m += len;
+      ++side_faces;
+    }
   }
+  const double length = w.route.length();
+  // Niches about every 150 m on each side, fixtures about every 60 m: along the track the scene
+  // says almost nothing, which is what the world is for.
+  const double niches = static_cast<double>(side_faces) / 2.0;
+  CHECK(niches >= 2.0 * length / 170.0 - 2.0);
+  CHECK(niches <= 2.0 * length / 130.0 + 2.0);
+  CHECK(static_cast<double>(fixtures) >= 2.0 * length / 75.0 - 2.0);
+  CHECK(static_cast<double>(fixtures) <= 2.0 * length / 50.0 + 2.0);
+  CHECK(wall_m > 0.95 * (wall_m + other_m));
+  CHECK(wall_m > 1.9 * length * 0.95);  // both walls, nearly all the way
 }
 
 TEST_CASE("the ray index finds the nearest opaque surface and what lies before it") {
