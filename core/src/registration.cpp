@@ -163,31 +163,40 @@ double Registration::evaluate_any(std::span<const SurfacePoint> source, const SE
 // The prior's lever arm: a yaw error of 0.1 rad costs as much as a 1 m translation error.
 constexpr double kPriorLeverArm_m = 10.0;
 
-double Registration::evaluate_total(std::span<const SurfacePoint> source, const SE2& pose,
-                                    const RegistrationParams& params, Eigen::Matrix3d& h,
-                                    Eigen::Vector3d& g) const noexcept {
-  double cost = evaluate_any(source, pose, params, h, g);
-  if (prior_ == nullptr || !(params.prior_weight > 0.0)) return cost;
-  // Residual (dx, dy, L dyaw) against the prediction, weight w: cost w |r|^2 / 2.
+namespace {
+
+// Adds the constant-velocity prior to h and g (nothing without one): residual
+// (dx, dy, L dyaw) against the prediction, weight w, cost w |r|^2 / 2. Returns that cost.
+double add_prior(const SE2* prior, const SE2& pose, const RegistrationParams& params, Eigen::Matrix3d& h,
+                 Eigen::Vector3d& g) noexcept {
+  if (prior == nullptr || !(params.prior_weight > 0.0)) return 0.0;
   const double w = params.prior_weight;
   const double l2 = kPriorLeverArm_m * kPriorLeverArm_m;
-  const Eigen::Vector3d d{pose.x - prior_->x, pose.y - prior_->y, wrap_angle(pose.yaw - prior_->yaw)};
-  cost += 0.5 * w * (d(0) * d(0) + d(1) * d(1) + l2 * d(2) * d(2));
+  const Eigen::Vector3d d{pose.x - prior->x, pose.y - prior->y, wrap_angle(pose.yaw - prior->yaw)};
   h(0, 0) += w;
   h(1, 1) += w;
   h(2, 2) += w * l2;
   g += w * Eigen::Vector3d{d(0), d(1), l2 * d(2)};
-  return cost;
+  return 0.5 * w * (d(0) * d(0) + d(1) * d(1) + l2 * d(2) * d(2));
+}
+
+}  // namespace
+
+double Registration::evaluate_total(std::span<const SurfacePoint> source, const SE2& pose,
+                                    const RegistrationParams& params, const SE2* prior, Eigen::Matrix3d& h,
+                                    Eigen::Vector3d& g) const noexcept {
+  const double cost = evaluate_any(source, pose, params, h, g);
+  return cost + add_prior(prior, pose, params, h, g);
 }
 
 std::uint32_t Registration::lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
-                                           SE2& x) const noexcept {
+                                           const SE2& prior, SE2& x) noexcept {
   // Work in (x, y, L yaw), where the three axes have the same unit, so that eigenvalues of
   // the information compare across translation and rotation.
   const Eigen::Vector3d s{1.0, 1.0, kPriorLeverArm_m};
   const Eigen::Matrix3d scaled = s.cwiseInverse().asDiagonal() * data_information * s.cwiseInverse().asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scaled);
-  Eigen::Vector3d d{x.x - prior_->x, x.y - prior_->y, kPriorLeverArm_m * wrap_angle(x.yaw - prior_->yaw)};
+  Eigen::Vector3d d{x.x - prior.x, x.y - prior.y, kPriorLeverArm_m * wrap_angle(x.yaw - prior.yaw)};
   std::uint32_t locked = 0;
   for (int i = 0; i < 3; ++i) {
     if (eig.eigenvalues()(i) >= min_information) continue;
@@ -195,17 +204,17 @@ std::uint32_t Registration::lock_degenerate(const Eigen::Matrix3d& data_informat
     d -= v.dot(d) * v;  // no step along a direction the data do not see
     ++locked;
   }
-  if (locked > 0) x = SE2{prior_->x + d(0), prior_->y + d(1), wrap_angle(prior_->yaw + d(2) / kPriorLeverArm_m)};
+  if (locked > 0) x = SE2{prior.x + d(0), prior.y + d(1), wrap_angle(prior.yaw + d(2) / kPriorLeverArm_m)};
   return locked;
 }
 
 SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, const RegistrationParams& params,
-                        std::uint32_t& iterations) const noexcept {
+                        const SE2* prior, std::uint32_t& iterations) const noexcept {
   const bool lm = params.solver == Solver::LevenbergMarquardt;
   SE2 x = start;
   Eigen::Matrix3d h;
   Eigen::Vector3d g;
-  double cost = evaluate_total(source, x, params, h, g);
+  double cost = evaluate_total(source, x, params, prior, h, g);
   double lambda = 1e-4;
   for (std::uint32_t it = 0; it < params.inner_iterations; ++it) {
     ++iterations;
@@ -216,7 +225,7 @@ SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, 
     const SE2 candidate{x.x + delta(0), x.y + delta(1), wrap_angle(x.yaw + delta(2))};
     Eigen::Matrix3d hc;
     Eigen::Vector3d gc;
-    const double cost_c = evaluate_total(source, candidate, params, hc, gc);
+    const double cost_c = evaluate_total(source, candidate, params, prior, hc, gc);
     const bool small_step = delta.head<2>().norm() < 1e-6 && std::abs(delta(2)) < 1e-7;
     if (cost_c <= cost) {
       const double gain = cost - cost_c;
@@ -240,11 +249,6 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   RegistrationOutcome out;
   out.pose = guess;
   if (keyframes_ == nullptr || keyframes_->empty() || source.empty()) return out;
-  prior_ = prior;
-  struct ClearPrior {
-    const SE2*& p;
-    ~ClearPrior() { p = nullptr; }
-  } clear_prior{prior_};
   SE2 x = guess;
   SE2 previous = guess;
   double previous_cost = std::numeric_limits<double>::infinity();
@@ -258,8 +262,8 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
       break;
     }
     ++out.outer_passes;
-    const SE2 solved = solve(source, x, params, out.iterations);
-    const double cost = evaluate_total(source, solved, params, h, g);
+    const SE2 solved = solve(source, x, params, prior, out.iterations);
+    const double cost = evaluate_total(source, solved, params, prior, h, g);
     // Pass 0 uses the doubled radius, so its cost is not comparable with later passes.
     if (pass >= 2 && cost > previous_cost) {
       x = previous;  // re-association made it worse: revert
@@ -282,14 +286,14 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   out.cost = evaluate_any(source, x, params, h, g);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h, Eigen::EigenvaluesOnly);
   out.min_information_eigenvalue = eig.eigenvalues()(0);  // the data's own: degeneracy
-  if (prior_ != nullptr && params.lock_information > 0.0) {
-    out.locked_directions = lock_degenerate(h, params.lock_information, x);
+  if (prior != nullptr && params.lock_information > 0.0) {
+    out.locked_directions = lock_degenerate(h, params.lock_information, *prior, x);
     if (out.locked_directions > 0) {
       out.pose = x;
       out.cost = evaluate_any(source, x, params, h, g);
     }
   }
-  evaluate_total(source, x, params, h, g);
+  add_prior(prior, x, params, h, g);  // the data's information at x plus the prior's
   out.information = h;
   const int dim = params.cost == Cost::P2L ? 1 : 2;
   const double residuals = static_cast<double>(n) * dim;

@@ -66,13 +66,7 @@ bool RingFeeder::on_configuration(const nt::Configuration& c) {
     s_.rx_event(Event::make(EventKind::ConfigRejected, 0, 0, problem));
     return false;  // no start-FFT: the radar stays idle; a new configuration (or reconnect) may fix it
   }
-  assembly::Geometry g;
-  g.azimuths = c.azimuth_samples;
-  g.bins = c.range_in_bins;
-  g.encoder_size = c.encoder_size;
-  g.range_resolution_m = c.range_resolution_m();
-  g.range_offset_m = static_cast<double>(c.range_offset);
-  g.rotation_hz = c.rotation_hz();
+  const assembly::Geometry g = assembly::Geometry::of(c);
   geometry_ = g;
   configured_ = true;
   seen_in_rotation_ = pushed_in_rotation_ = last_index_ = 0;

@@ -5,5 +5,5 @@ add_library(cfear_assembly src/scan_assembler.cpp)
 add_library(cfear::assembly ALIAS cfear_assembly)
 target_include_directories(cfear_assembly PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(cfear_assembly PUBLIC cfear::core)
+target_link_libraries(cfear_assembly PUBLIC cfear::core cfear::firmware_if)
 cfear_warnings(cfear_assembly)

@@ -79,7 +79,8 @@ struct RegistrationParams {
   // A direction of (x, y, 10 m * yaw) along which the data's information is below this (in
   // unit-weight correspondences fully aligned with it) is not a measurement at all: its
   // motion is held at the prediction, so sensor-attached artefacts cannot pull the velocity
-  // toward zero along a featureless corridor. Needs the prior (prior_weight > 0). 0: off.
+  // toward zero along a featureless corridor. Applies once a velocity is known (as the prior
+  // does), whatever prior_weight is. 0: off.
   double lock_information = 1.0;
   // With no velocity yet (first scans after start/reset), try a few forward/backward and yaw
   // offsets as initial guesses so that a start at speed still converges.

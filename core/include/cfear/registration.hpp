@@ -70,18 +70,16 @@ class Registration {
                   Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
   double evaluate_any(std::span<const SurfacePoint> source, const SE2& pose,
                       const RegistrationParams& params, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
-  // Data cost plus the prior's (when prior_ is set), with its H and g.
+  // Data cost plus the prior's (when `prior` is given), with its H and g.
   double evaluate_total(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
-                        Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
-  // Moves `x` back to the prior along every direction whose data information (in x, y and
+                        const SE2* prior, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  // Moves `x` back to `prior` along every direction whose data information (in x, y and
   // lever-arm-scaled yaw) is below `min_information`; returns how many directions that was.
-  std::uint32_t lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
-                                SE2& x) const noexcept;
+  static std::uint32_t lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
+                                       const SE2& prior, SE2& x) noexcept;
   // One least-squares solve with fixed correspondences, from `pose`.
   SE2 solve(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
-            std::uint32_t& iterations) const noexcept;
-
-  const SE2* prior_ = nullptr;  // set for the duration of align()
+            const SE2* prior, std::uint32_t& iterations) const noexcept;
 
   // P2D / Hybrid: W with W^T W the information of a residual against target `t`.
   static Eigen::Matrix2d whitening(const SurfacePoint& t, const RegistrationParams& params) noexcept;

@@ -131,14 +131,14 @@ CaptureSource::Event CaptureSource::pump() {
   switch (m.header.message_type()) {
     case nt::MessageType::Configuration: {
       ++stats_.configurations;
-      const nt::Configuration& c = m.configuration;
+      const assembly::Geometry g = assembly::Geometry::of(m.configuration);
       datasets::SensorInfo s = options_.fallback_sensor;
-      s.azimuths = c.azimuth_samples;
-      s.bins = c.range_in_bins;
-      s.encoder_size = c.encoder_size;
-      s.range_resolution_m = c.range_resolution_m();
-      s.range_offset_m = static_cast<double>(c.range_offset);
-      s.rotation_hz = c.rotation_hz();
+      s.azimuths = g.azimuths;
+      s.bins = g.bins;
+      s.encoder_size = g.encoder_size;
+      s.range_resolution_m = g.range_resolution_m;
+      s.range_offset_m = g.range_offset_m;
+      s.rotation_hz = g.rotation_hz;
       if (s.model.empty() || s.model == options_.fallback_sensor.model) s.model = "Navtech (from capture)";
       apply_configuration(s);
       return !ready_.empty() ? Event::ScanReady : Event::Configured;

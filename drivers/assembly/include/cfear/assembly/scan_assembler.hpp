@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cfear/navtech/messages.hpp"
 #include "cfear/scan.hpp"
 
 namespace cfear::assembly {
@@ -32,6 +33,18 @@ struct Geometry {
   double range_resolution_m = 0.0;
   double range_offset_m = 0.0;
   double rotation_hz = 0.0;
+
+  // The geometry a Colossus configuration message announces (the one reading of its units).
+  static Geometry of(const navtech::Configuration& c) noexcept {
+    Geometry g;
+    g.azimuths = c.azimuth_samples;
+    g.bins = c.range_in_bins;
+    g.encoder_size = c.encoder_size;
+    g.range_resolution_m = c.range_resolution_m();
+    g.range_offset_m = static_cast<double>(c.range_offset);
+    g.rotation_hz = c.rotation_hz();
+    return g;
+  }
 };
 
 // One FFT packet's fields, as the assembler needs them. `bins` is read during add() only.
