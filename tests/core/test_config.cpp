@@ -193,4 +193,13 @@ TEST_CASE("validate names the offending parameter", "[config]") {
   c = {};
   c.registration.normal_agreement_deg = 200.0;
   expect(c, "registration.normal_agreement_deg");
+  c = {};
+  c.registration.prior_weight = -1.0;
+  expect(c, "registration.prior_weight");
+  c = {};
+  c.registration.lock_information = std::numeric_limits<double>::quiet_NaN();
+  expect(c, "registration.lock_information");
+  c = {};
+  c.registration.line_condition = 0.5;  // below 1: every target would be a line
+  expect(c, "registration.line_condition");
 }
