@@ -5,7 +5,7 @@ find_package(PNG REQUIRED)
 cfear_add_test(test_sim
   SOURCES test_conventions.cpp test_motion_distortion.cpp test_trajectory.cpp test_world.cpp
           test_sequence.cpp test_stats.cpp
-  LIBS cfear::sim PNG::PNG
+  LIBS cfear::sim cfear::datasets PNG::PNG
   LABELS unit)
 
 # One executable so a missing shared folder skips it as a whole (exit 77).

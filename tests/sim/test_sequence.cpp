@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cfear/datasets/ground_truth.hpp"
 #include "cfear/scan.hpp"
 #include "cfear/sim/ground_truth.hpp"
 #include "cfear/sim/oxford_writer.hpp"
@@ -165,7 +166,7 @@ TEST_CASE("written sequence has Oxford relative rows that chain to the KITTI and
     REQUIRE(row.size() == 10);
     CHECK(row[0] == stamps[k][0]);      // source = later scan
     CHECK(row[1] == stamps[k - 1][0]);  // destination = earlier scan
-    chained = compose(chained, Pose{row[2], row[3], row[7]});
+    chained = compose(chained, Pose{row[2], -row[3], -row[7]});  // Oxford's y right, z down
     path += std::hypot(row[2], row[3]);
     const auto& K = kitti[k];
     REQUIRE(K.size() == 12);
@@ -179,5 +180,16 @@ TEST_CASE("written sequence has Oxford relative rows that chain to the KITTI and
     CHECK(T[0] * 1e9 == Approx(static_cast<double>(seq->ground_truth(k).stamp_ns)).margin(2000.0));
   }
   CHECK(path > 3.0);  // it moved (from standstill)
+  // The dataset reader (Oxford's frame, mid-sweep stamps) gives back the TUM ground truth.
+  const auto read_back = cfear::datasets::read_oxford_odometry(dir / "gt" / "radar_odometry.csv");
+  REQUIRE(read_back.size() == n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& T = tum[k];
+    CHECK(static_cast<double>(read_back.stamp_ns[k]) == Approx(T[0] * 1e9).margin(2000.0));
+    CHECK(read_back.poses[k].translation().x() == Approx(T[1]).margin(1e-6));
+    CHECK(read_back.poses[k].translation().y() == Approx(T[2]).margin(1e-6));
+    const auto& R = read_back.poses[k].linear();
+    CHECK(std::atan2(R(1, 0), R(0, 0)) == Approx(wrap_angle(2.0 * std::atan2(T[6], T[7]))).margin(1e-6));
+  }
   fs::remove_all(dir);
 }

@@ -31,3 +31,12 @@ if(TARGET cfear_can_drivers)
   target_compile_definitions(test_can_decode PRIVATE CFEAR_CLI_PATH="$<TARGET_FILE:cfear>")
   add_dependencies(test_can_decode cfear)
 endif()
+
+# `cfear eval` on the real Oxford and Boreas ground-truth files of ../shared (one executable, so a
+# missing shared folder skips it as a whole); replays the 11-scan Oxford sample once.
+cfear_add_test(test_eval_real_ground_truth
+  SOURCES test_eval_real_ground_truth.cpp
+  LIBS cfear_cli
+  LABELS integration
+  NO_DISCOVER)
+target_include_directories(test_eval_real_ground_truth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -37,8 +37,9 @@ TEST_CASE("interpolation is linear in position and slerp in rotation") {
   CHECK(late->translation().x() == Approx(17.5));
   CHECK(late->translation().y() == Approx(3.0));
   CHECK(eval::interpolate(gt, 2'000'000'000, 1)->translation().x() == Approx(20.0));  // exact stamp
-  CHECK_FALSE(eval::interpolate(gt, -1, 2'000'000'000));
-  CHECK_FALSE(eval::interpolate(gt, 2'000'000'001, 2'000'000'000));
+  CHECK(eval::interpolate(gt, -1'000, 2'000'000'000)->translation().x() == 0.0);  // 1 µs of rounding
+  CHECK_FALSE(eval::interpolate(gt, -1'001, 2'000'000'000));
+  CHECK_FALSE(eval::interpolate(gt, 2'000'001'001, 2'000'000'000));
   CHECK_FALSE(eval::interpolate(gt, 500'000'000, 999'999'999));  // gap longer than allowed
 }
 
@@ -59,6 +60,19 @@ TEST_CASE("association by time keeps estimates inside the ground truth span") {
   SECTION("unstamped files need equal counts") {
     CHECK_THROWS_WITH(eval::associate(test::straight_line(5), test::straight_line(6), 1),
                       Contains("5 poses") && Contains("--est-times"));
+  }
+  SECTION("a stamp within 1 µs of a ground-truth stamp takes that pose, even just outside the span") {
+    auto rounded = est;
+    rounded.stamp_ns = {-1'000, 999'999'500, 2'000'001'000};
+    rounded.poses.resize(3);
+    const auto kept = eval::associate(gt, rounded, 2'000'000'000);
+    REQUIRE(kept.est.size() == 3);
+    CHECK(kept.gt.poses[0].translation().x() == 0.0);  // exactly, not interpolated
+    CHECK(kept.gt.poses[1].translation().x() == 10.0);
+    CHECK(kept.gt.poses[2].translation().x() == 20.0);
+    rounded.stamp_ns = {-1'001, 1'000'000'000, 1'500'000'000, 2'000'001'001};
+    rounded.poses.resize(4);
+    CHECK(eval::associate(gt, rounded, 2'000'000'000).dropped == 2);
   }
   SECTION("stamps on one side only") {
     CHECK_THROWS_WITH(eval::associate(gt, test::straight_line(3), 1), Contains("estimate has no timestamps"));
@@ -103,6 +117,29 @@ TEST_CASE("relative pose error over consecutive frames") {
   CHECK(rpe.mean_translation_m == Approx(0.05));
   const auto turning = test::straight_line(101, 1.0, 1.0, [](std::size_t i) { return 0.01 * static_cast<double>(i); });
   CHECK(eval::relative_pose_error(gt.poses, turning.poses).mean_rotation_deg == Approx(0.01 * 180.0 / std::numbers::pi));
+
+  SECTION("median and maximum of the per-pair errors") {
+    // Five pairs: steps of 1.0, 1.1, 1.0, 1.3, 1.2 m against 1 m, and a 0.02 rad turn in the last.
+    const std::vector<double> steps = {1.0, 1.1, 1.0, 1.3, 1.2};
+    auto uneven = test::straight_line(6);
+    double x = 0.0;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      x += steps[i];
+      uneven.poses[i + 1] = datasets::planar_pose(x, 0.0, i == 4 ? 0.02 : 0.0);
+    }
+    const auto pairs = eval::pair_errors(test::straight_line(6).poses, uneven.poses);
+    REQUIRE(pairs.size() == 5);
+    CHECK(pairs[1].translation_m == Approx(0.1));
+    const auto e = eval::relative_pose_error(test::straight_line(6).poses, uneven.poses);
+    CHECK(e.pairs == 5);
+    CHECK(e.mean_translation_m == Approx((0.0 + 0.1 + 0.0 + 0.3 + 0.2) / 5));
+    CHECK(e.median_translation_m == Approx(0.1));
+    CHECK(e.max_translation_m == Approx(0.3));
+    CHECK(e.max_rotation_deg == Approx(0.02 * 180.0 / std::numbers::pi));
+    CHECK(e.median_rotation_deg == Approx(0.0).margin(1e-12));
+    const auto even = eval::relative_pose_error(test::straight_line(5).poses, std::vector(uneven.poses.begin(), uneven.poses.begin() + 5));
+    CHECK(even.median_translation_m == Approx(0.05));  // mean of 0.0 and 0.1
+  }
 }
 
 TEST_CASE("KITTI and TUM pose files round-trip and are detected") {
@@ -131,7 +168,7 @@ TEST_CASE("KITTI and TUM pose files round-trip and are detected") {
     test::write_text(tmp / "bad.tum", "0.1 0 0 0 0 0 0 1\n0.2 0 0 0 0 0 nan 1\n");
     CHECK_THROWS_WITH(eval::read_trajectory(tmp / "bad.tum"), Contains("bad.tum:2"));
     test::write_text(tmp / "odd.txt", "1 2 3 4 5\n");
-    CHECK_THROWS_WITH(eval::read_trajectory(tmp / "odd.txt"), Contains("cannot tell the pose format"));
+    CHECK_THROWS_WITH(eval::read_trajectory(tmp / "odd.txt"), Contains("odd.txt:1") && Contains("fit no format") && Contains("--gt-format"));
     CHECK_THROWS_WITH(eval::read_trajectory(tmp / "absent.txt"), Contains("absent.txt"));
   }
   SECTION("dataset ground truth is detected by its header") {
@@ -140,5 +177,22 @@ TEST_CASE("KITTI and TUM pose files round-trip and are detected") {
                      "destination_radar_timestamp\n2,1,1,0,0,0,0,0,2,1\n");
     CHECK(eval::detect_pose_format(tmp / "radar_odometry.csv") == eval::PoseFormat::Oxford);
     CHECK(eval::read_trajectory(tmp / "radar_odometry.csv").size() == 2);
+    test::write_text(tmp / "radar_poses.csv",
+                     "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,angvel_z,"
+                     "angvel_y,angvel_x\n1630597331060160,623422.85,4848820.47,153.97,0,0,0,3.126,0.03,0.25,0,0,0\n");
+    CHECK(eval::detect_pose_format(tmp / "radar_poses.csv") == eval::PoseFormat::Boreas);
+  }
+  SECTION("MulRan's headerless 13 columns are recognised by their rotation; anything else is refused") {
+    test::write_text(tmp / "global_pose.csv", "1564718964682320000,0,-1,0,353000.5,1,0,0,4026000.25,0,0,1,19.5\n");
+    CHECK(eval::detect_pose_format(tmp / "global_pose.csv") == eval::PoseFormat::Mulran);
+    // Boreas' columns without its header: 13 numbers, no rotation matrix among them.
+    test::write_text(tmp / "headless.csv",
+                     "1630597331060160,623422.85,4848820.47,153.97,0,0,0,3.126,0.03,0.25,0,0,0\n");
+    CHECK_THROWS_WITH(eval::detect_pose_format(tmp / "headless.csv"), Contains("13 numbers") && Contains("--gt-format"));
+    test::write_text(tmp / "named.csv", "time,x,y,yaw\n1,2,3,4\n");
+    CHECK_THROWS_WITH(eval::detect_pose_format(tmp / "named.csv"), Contains("named.csv:1") && Contains("no header") &&
+                                                                       Contains("--gt-format"));
+    test::write_text(tmp / "scaled.txt", "2 0 0 1 0 2 0 0 0 0 2 0\n");  // 12 numbers, not [R|t]
+    CHECK_THROWS_WITH(eval::detect_pose_format(tmp / "scaled.txt"), Contains("--gt-format"));
   }
 }

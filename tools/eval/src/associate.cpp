@@ -8,11 +8,16 @@ std::optional<Eigen::Isometry3d> interpolate(const Trajectory& trajectory, std::
                                              std::int64_t max_gap_ns) {
   const auto& stamps = trajectory.stamp_ns;
   if (stamps.empty() || stamps.size() != trajectory.poses.size()) return std::nullopt;
-  if (stamp_ns < stamps.front() || stamp_ns > stamps.back()) return std::nullopt;
   const auto upper = std::lower_bound(stamps.begin(), stamps.end(), stamp_ns);
-  const auto j = static_cast<std::size_t>(upper - stamps.begin());
-  if (stamps[j] == stamp_ns) return trajectory.poses[j];
-  const std::size_t i = j - 1;  // stamps[i] < stamp_ns < stamps[j]
+  const auto j = static_cast<std::size_t>(upper - stamps.begin());  // first stamp >= stamp_ns
+  const bool after = j < stamps.size() && stamps[j] - stamp_ns <= kStampRoundingNs;
+  const bool before = j > 0 && stamp_ns - stamps[j - 1] <= kStampRoundingNs;
+  if (after || before) {
+    const bool take_after = after && (!before || stamps[j] - stamp_ns <= stamp_ns - stamps[j - 1]);
+    return trajectory.poses[take_after ? j : j - 1];
+  }
+  if (j == 0 || j == stamps.size()) return std::nullopt;  // outside the time span
+  const std::size_t i = j - 1;                            // stamps[i] < stamp_ns < stamps[j]
   if (stamps[j] - stamps[i] > max_gap_ns) return std::nullopt;
   const double f = static_cast<double>(stamp_ns - stamps[i]) / static_cast<double>(stamps[j] - stamps[i]);
   const Eigen::Isometry3d& a = trajectory.poses[i];

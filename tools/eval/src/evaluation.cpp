@@ -1,6 +1,7 @@
 #include "cfear/eval/evaluation.hpp"
 
 #include <cstdio>
+#include <limits>
 
 namespace cfear::eval {
 
@@ -22,7 +23,12 @@ SequenceResult evaluate_sequence(std::string name, const Trajectory& gt, const T
   const auto& g = result.pairs.gt.poses;
   const auto& e = result.pairs.est.poses;
   const auto distances = path_distances(g);
+  const auto est_distances = path_distances(e);
   result.length_m = distances.empty() ? 0.0 : distances.back();
+  result.est_length_m = est_distances.empty() ? 0.0 : est_distances.back();
+  result.distance_error_pct = result.length_m > 0.0
+                                  ? 100.0 * (result.est_length_m - result.length_m) / result.length_m
+                                  : std::numeric_limits<double>::quiet_NaN();
   result.segments = kitti_segments(g, e, options.step);
   result.kitti = summarize(result.segments);
   result.rpe = relative_pose_error(g, e);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <span>
 #include <vector>
 
 #include "cfear/datasets/ground_truth.hpp"
@@ -26,13 +27,28 @@ std::vector<std::string_view> fields_of(std::string_view line) {
   return out;
 }
 
-double number(std::string_view token, const std::string& where) {
+std::optional<double> finite_number(std::string_view token) {
   double value = 0.0;
   const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-  if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(value))
-    throw EvalError(where + ": not a finite number: '" + std::string(token) + "'");
+  if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(value)) return std::nullopt;
   return value;
 }
+
+double number(std::string_view token, const std::string& where) {
+  const auto value = finite_number(token);
+  if (!value) throw EvalError(where + ": not a finite number: '" + std::string(token) + "'");
+  return *value;
+}
+
+// Twelve numbers that are a row-major 3×4 [R|t] with R a rotation (to 1e-3).
+bool is_pose_matrix(std::span<const double> v) {
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = v[static_cast<std::size_t>(4 * i + j)];
+  return (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-3 && r.determinant() > 0.0;
+}
+
+constexpr const char* kFormatFlags = "--gt-format (or --est-format): kitti, tum, oxford, boreas or mulran";
 
 // Calls fn(fields, "file:line") for every non-empty line that is not a '#' comment.
 template <typename Fn>
@@ -84,17 +100,30 @@ PoseFormat detect_pose_format(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw EvalError(file.string() + ": cannot open for reading");
   std::string line;
-  while (std::getline(in, line)) {
+  for (std::size_t line_number = 1; std::getline(in, line); ++line_number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto fields = fields_of(line);
     if (fields.empty() || fields.front().front() == '#') continue;
-    if (line.find("source_timestamp") != std::string::npos) return PoseFormat::Oxford;
-    if (fields.front() == "t" && line.find("vx") != std::string::npos) return PoseFormat::Boreas;
-    if (fields.size() == 12) return PoseFormat::Kitti;
-    if (fields.size() == 8) return PoseFormat::Tum;
-    if (fields.size() == 13) return PoseFormat::Mulran;
-    throw EvalError(file.string() + ": cannot tell the pose format from its first line (" +
-                    std::to_string(fields.size()) +
-                    " fields; KITTI has 12, TUM 8, MulRan 13); give the format explicitly");
+    if (datasets::is_oxford_odometry_header(line)) return PoseFormat::Oxford;
+    if (datasets::is_boreas_poses_header(line)) return PoseFormat::Boreas;
+    const auto refuse = [&](const std::string& why) {
+      return EvalError(file.string() + ":" + std::to_string(line_number) + ": " + why + "; give its format with " + kFormatFlags);
+    };
+    std::vector<double> numbers;
+    for (const auto field : fields) {
+      const auto value = finite_number(field);
+      if (!value) throw refuse("the first line is no header cfear eval knows ('" + line.substr(0, 60) + "')");
+      numbers.push_back(*value);
+    }
+    const std::span<const double> all(numbers);
+    if (numbers.size() == 12 && is_pose_matrix(all)) return PoseFormat::Kitti;
+    if (numbers.size() == 8 && std::abs(Eigen::Map<const Eigen::Vector4d>(&numbers[4]).norm() - 1.0) < 1e-3)
+      return PoseFormat::Tum;
+    if (numbers.size() == 13 && is_pose_matrix(all.subspan(1))) return PoseFormat::Mulran;
+    throw refuse(std::to_string(numbers.size()) +
+                 " numbers on the first line fit no format (KITTI: 12 forming [R|t]; TUM: 8 with a unit "
+                 "quaternion; MulRan global_pose.csv: a stamp and 12 forming [R|t]; Oxford and Boreas files "
+                 "have their header)");
   }
   throw EvalError(file.string() + ": empty pose file");
 }

@@ -51,15 +51,21 @@ std::string json_kitti(const KittiSummary& s) {
 
 std::string format_report(const EvalReport& report) {
   std::string out;
-  out += format("%-24s %7s %9s %9s %12s %9s %9s %9s\n", "sequence", "frames", "length_m", "trans_%",
+  out += format("%-24s %7s %9s %8s %9s %12s %9s %9s %9s\n", "sequence", "frames", "length_m", "dist_%", "trans_%",
                 "rot_deg/100m", "rpe_m", "rpe_deg", "ate_m");
   for (const auto& s : report.sequences) {
     const std::string t = s.has_segments() ? format("%.3f", s.kitti.translation_pct) : "-";
     const std::string r = s.has_segments() ? format("%.3f", s.kitti.rotation_deg_per_100m) : "-";
-    out += format("%-24s %7zu %9.1f %9s %12s %9.4f %9.4f %9.3f\n", s.name.c_str(), s.pairs.est.size(),
-                  s.length_m, t.c_str(), r.c_str(), s.rpe.mean_translation_m, s.rpe.mean_rotation_deg,
-                  s.ate.rmse_m);
+    out += format("%-24s %7zu %9.1f %8.3f %9s %12s %9.4f %9.4f %9.3f\n", s.name.c_str(), s.pairs.est.size(),
+                  s.length_m, s.distance_error_pct, t.c_str(), r.c_str(), s.rpe.mean_translation_m,
+                  s.rpe.mean_rotation_deg, s.ate.rmse_m);
   }
+  out += format("\n%-24s %7s %10s %10s %10s %10s %10s %10s %10s\n", "per-pair (RPE)", "pairs", "mean_m",
+                "median_m", "max_m", "mean_deg", "median_deg", "max_deg", "est_len_m");
+  for (const auto& s : report.sequences)
+    out += format("%-24s %7zu %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f %10.2f\n", s.name.c_str(), s.rpe.pairs,
+                  s.rpe.mean_translation_m, s.rpe.median_translation_m, s.rpe.max_translation_m,
+                  s.rpe.mean_rotation_deg, s.rpe.median_rotation_deg, s.rpe.max_rotation_deg, s.est_length_m);
   for (const auto& s : report.sequences) {
     if (!s.has_segments()) out += s.no_segment_message() + "\n";
     if (s.pairs.dropped > 0)
@@ -87,8 +93,10 @@ std::string report_json(const EvalReport& report) {
     const auto& s = report.sequences[i];
     out += i == 0 ? "\n" : ",\n";
     out += "    {\"name\": " + json_string(s.name);
-    out += format(", \"frames\": %zu, \"dropped\": %zu, \"length_m\": %s", s.pairs.est.size(), s.pairs.dropped,
-                  json_number(s.length_m).c_str());
+    out += format(", \"frames\": %zu, \"dropped\": %zu, \"length_m\": %s, \"est_length_m\": %s, "
+                  "\"distance_error_pct\": %s",
+                  s.pairs.est.size(), s.pairs.dropped, json_number(s.length_m).c_str(),
+                  json_number(s.est_length_m).c_str(), json_number(s.distance_error_pct).c_str());
     out += ",\n     \"kitti\": " + json_kitti(s.kitti);
     if (!s.has_segments()) out += ", \"kitti_message\": " + json_string(s.no_segment_message());
     out += ",\n     \"kitti_by_length\": [";
@@ -99,9 +107,14 @@ std::string report_json(const EvalReport& report) {
                     json_number(lengths[k].summary.translation_pct).c_str(),
                     json_number(lengths[k].summary.rotation_deg_per_100m).c_str());
     out += "],\n";
-    out += format("     \"rpe\": {\"pairs\": %zu, \"mean_translation_m\": %s, \"rmse_translation_m\": %s, \"mean_rotation_deg\": %s},\n",
-                  s.rpe.pairs, json_number(s.rpe.mean_translation_m).c_str(),
-                  json_number(s.rpe.rmse_translation_m).c_str(), json_number(s.rpe.mean_rotation_deg).c_str());
+    const auto& e = s.rpe;
+    out += format("     \"rpe\": {\"pairs\": %zu, \"mean_translation_m\": %s, \"median_translation_m\": %s, "
+                  "\"max_translation_m\": %s, \"rmse_translation_m\": %s, \"mean_rotation_deg\": %s, "
+                  "\"median_rotation_deg\": %s, \"max_rotation_deg\": %s},\n",
+                  e.pairs, json_number(e.mean_translation_m).c_str(), json_number(e.median_translation_m).c_str(),
+                  json_number(e.max_translation_m).c_str(), json_number(e.rmse_translation_m).c_str(),
+                  json_number(e.mean_rotation_deg).c_str(), json_number(e.median_rotation_deg).c_str(),
+                  json_number(e.max_rotation_deg).c_str());
     out += format("     \"ate\": {\"alignment\": \"se2\", \"poses\": %zu, \"rmse_m\": %s, \"max_m\": %s}}",
                   s.ate.poses, json_number(s.ate.rmse_m).c_str(), json_number(s.ate.max_m).c_str());
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 
 #include "cfear/eval/kitti_metric.hpp"
@@ -14,26 +15,47 @@ void require_same_size(std::size_t a, std::size_t b, const char* what) {
   if (a != b) throw std::invalid_argument(std::string(what) + ": gt and est differ in size");
 }
 
+// Of a non-empty list; the mean of the two middle values for an even count.
+double median(std::vector<double> values) {
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  if (values.size() % 2 == 1) return *mid;
+  return 0.5 * (*mid + *std::max_element(values.begin(), mid));
+}
+
 }  // namespace
 
-RelativeError relative_pose_error(std::span<const Eigen::Isometry3d> gt, std::span<const Eigen::Isometry3d> est) {
-  require_same_size(gt.size(), est.size(), "relative_pose_error");
-  RelativeError out;
-  double squares = 0.0;
+std::vector<PairError> pair_errors(std::span<const Eigen::Isometry3d> gt, std::span<const Eigen::Isometry3d> est) {
+  require_same_size(gt.size(), est.size(), "pair_errors");
+  std::vector<PairError> out;
   for (std::size_t i = 0; i + 1 < gt.size(); ++i) {
     const Eigen::Isometry3d error = (gt[i].inverse() * gt[i + 1]).inverse() * (est[i].inverse() * est[i + 1]);
-    const double t = error.translation().norm();
-    out.mean_translation_m += t;
-    squares += t * t;
-    out.mean_rotation_deg += rotation_angle(error.linear()) * 180.0 / std::numbers::pi;
-    ++out.pairs;
+    out.push_back({error.translation().norm(), rotation_angle(error.linear()) * 180.0 / std::numbers::pi});
   }
-  if (out.pairs > 0) {
-    const auto n = static_cast<double>(out.pairs);
-    out.mean_translation_m /= n;
-    out.mean_rotation_deg /= n;
-    out.rmse_translation_m = std::sqrt(squares / n);
+  return out;
+}
+
+RelativeError relative_pose_error(std::span<const Eigen::Isometry3d> gt, std::span<const Eigen::Isometry3d> est) {
+  const auto pairs = pair_errors(gt, est);
+  RelativeError out;
+  out.pairs = pairs.size();
+  if (pairs.empty()) return out;
+  std::vector<double> t;
+  std::vector<double> r;
+  double squares = 0.0;
+  for (const auto& p : pairs) {
+    t.push_back(p.translation_m);
+    r.push_back(p.rotation_deg);
+    squares += p.translation_m * p.translation_m;
   }
+  const auto n = static_cast<double>(pairs.size());
+  out.mean_translation_m = std::accumulate(t.begin(), t.end(), 0.0) / n;
+  out.mean_rotation_deg = std::accumulate(r.begin(), r.end(), 0.0) / n;
+  out.rmse_translation_m = std::sqrt(squares / n);
+  out.median_translation_m = median(t);
+  out.median_rotation_deg = median(r);
+  out.max_translation_m = *std::max_element(t.begin(), t.end());
+  out.max_rotation_deg = *std::max_element(r.begin(), r.end());
   return out;
 }
 

@@ -68,8 +68,9 @@ void write_oxford_odometry(const std::filesystem::path& file, const std::vector<
   char buf[256];
   for (std::size_t k = 1; k < poses.size(); ++k) {
     const Pose rel = between(poses[k - 1].pose, poses[k].pose);
+    // Oxford's frame is x forward, y right, z down: y and yaw are the negatives of the odometry frame's.
     std::snprintf(buf, sizeof buf, "%" PRId64 ",%" PRId64 ",%.9f,%.9f,0,0,0,%.9f,%" PRId64 ",%" PRId64 "\n",
-                  stamps_us[k], stamps_us[k - 1], rel.x, rel.y, rel.yaw, stamps_us[k], stamps_us[k - 1]);
+                  stamps_us[k], stamps_us[k - 1], rel.x, -rel.y, -rel.yaw, stamps_us[k], stamps_us[k - 1]);
     out << buf;
   }
   finish(out, file);

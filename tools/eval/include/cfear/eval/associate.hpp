@@ -10,8 +10,13 @@
 
 namespace cfear::eval {
 
-// The pose at `stamp_ns`, interpolated between the bracketing poses; nullopt outside the
-// trajectory's time span or across a gap longer than max_gap_ns. Needs stamps.
+// Stamps this close are the same instant: the datasets' ground truth has µs stamps and an
+// estimate's mid-sweep stamp (ns) differs from them by up to 1 µs of rounding.
+inline constexpr std::int64_t kStampRoundingNs = 1'000;
+
+// The pose at `stamp_ns`: the pose whose stamp is within kStampRoundingNs of it (the nearest),
+// else interpolated between the bracketing poses; nullopt outside the trajectory's time span or
+// across a gap longer than max_gap_ns. Needs stamps.
 std::optional<Eigen::Isometry3d> interpolate(const Trajectory& trajectory, std::int64_t stamp_ns,
                                              std::int64_t max_gap_ns);
 

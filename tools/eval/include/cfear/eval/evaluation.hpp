@@ -20,6 +20,8 @@ struct SequenceResult {
   std::string name;
   Association pairs;                 // associated poses (what every error below uses)
   double length_m = 0.0;             // ground-truth path length over the associated frames
+  double est_length_m = 0.0;         // the estimate's path length over the same frames
+  double distance_error_pct = 0.0;   // 100·(est_length_m − length_m)/length_m (NaN when length_m is 0)
   std::vector<SegmentError> segments;
   KittiSummary kitti;
   RelativeError rpe;

@@ -23,8 +23,10 @@ enum class PoseFormat { Auto, Kitti, Tum, Oxford, Boreas, Mulran };
 std::optional<PoseFormat> parse_pose_format(std::string_view name);  // "kitti", "tum", …, "auto"
 const char* to_string(PoseFormat format) noexcept;
 
-// Looks at the first non-comment line: an Oxford or Boreas header, else 12 fields (KITTI),
-// 8 (TUM) or 13 (MulRan). Throws EvalError naming the file when none fits.
+// Looks at the first non-comment line: the Oxford or Boreas header; else numbers only, 12 forming
+// a 3×4 [R|t] (KITTI), 8 ending in a unit quaternion (TUM) or a stamp and 12 forming [R|t]
+// (MulRan, which has no header). Anything else — an unknown header, a 13-column file that is not
+// MulRan's — is refused with an EvalError naming the file and --gt-format.
 PoseFormat detect_pose_format(const std::filesystem::path& file);
 
 // Reads any supported format (Auto: detect). Errors name the file and line.

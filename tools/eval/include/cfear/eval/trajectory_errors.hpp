@@ -3,16 +3,31 @@
 // least-squares SE(2) alignment.
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include <Eigen/Geometry>
 
 namespace cfear::eval {
 
+// The error of one consecutive pair: E_i = (G_i⁻¹G_{i+1})⁻¹(P_i⁻¹P_{i+1}), ‖t(E_i)‖ (which is
+// also ‖t(P_i⁻¹P_{i+1}) − t(G_i⁻¹G_{i+1})‖) and the rotation angle of E_i (|Δyaw| for planar poses).
+struct PairError {
+  double translation_m = 0.0;
+  double rotation_deg = 0.0;
+};
+
+std::vector<PairError> pair_errors(std::span<const Eigen::Isometry3d> gt, std::span<const Eigen::Isometry3d> est);
+
+// RPE over consecutive frames: the pair errors summarised.
 struct RelativeError {
   std::size_t pairs = 0;
-  double mean_translation_m = 0.0;   // mean ‖t(E_i)‖, E_i = (G_i⁻¹G_{i+1})⁻¹(P_i⁻¹P_{i+1})
-  double mean_rotation_deg = 0.0;
+  double mean_translation_m = 0.0;
+  double median_translation_m = 0.0;
+  double max_translation_m = 0.0;
   double rmse_translation_m = 0.0;
+  double mean_rotation_deg = 0.0;
+  double median_rotation_deg = 0.0;
+  double max_rotation_deg = 0.0;
 };
 
 RelativeError relative_pose_error(std::span<const Eigen::Isometry3d> gt, std::span<const Eigen::Isometry3d> est);

@@ -5,7 +5,8 @@
 //  - KITTI: 12 numbers per line, the row-major 3x4 [R|t] of the pose.
 //  - TUM:   "t x y z qx qy qz qw", t in seconds (ns precision).
 //  - Oxford gt/radar_odometry.csv: one row per consecutive pair, the pose of the source (later)
-//    scan in the destination (earlier) scan's frame; timestamps in microseconds.
+//    scan in the destination (earlier) scan's frame, in Oxford's sensor frame (x forward, y right,
+//    z down: y and yaw negated); timestamps in microseconds.
 #include <filesystem>
 #include <string>
 #include <vector>
