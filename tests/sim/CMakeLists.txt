@@ -4,7 +4,7 @@ find_package(PNG REQUIRED)
 
 cfear_add_test(test_sim
   SOURCES test_conventions.cpp test_motion_distortion.cpp test_trajectory.cpp test_world.cpp
-          test_sequence.cpp test_stats.cpp
+          test_sequence.cpp test_stats.cpp test_conditions.cpp
   LIBS cfear::sim cfear::datasets PNG::PNG
   LABELS unit)
 

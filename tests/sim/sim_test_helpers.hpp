@@ -1,5 +1,7 @@
 #pragma once
 // Small worlds and trajectories for the simulator's tests.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -38,6 +40,16 @@ inline Trajectory constant_speed(const World& w, double v, double seconds) {
     samples.push_back({v * static_cast<double>(k) * 1e-3, v, 0.0, 0.0});
   }
   return Trajectory(w.route, std::move(samples), kStart, dt);
+}
+
+// Distance from `p` to the nearest point of the world's route (sampled every 0.25 m).
+inline double distance_to_route(const World& w, Vec2 p) {
+  double best = 1e9;
+  for (double s = 0.0; s <= w.route.length(); s += 0.25) {
+    const PathPoint q = w.route.at(s);
+    best = std::min(best, std::hypot(p.x - q.x, p.y - q.y));
+  }
+  return best;
 }
 
 }  // namespace cfear::sim::test

@@ -65,3 +65,19 @@ TEST_CASE("fast_ln and the exponential variates are accurate enough") {
   for (int i = 0; i < 200000; ++i) sum += static_cast<double>(rng.exponential_f());
   CHECK(sum / 200000.0 == Approx(1.0).epsilon(0.01));
 }
+
+TEST_CASE("four logarithms at a time are bit-identical to one at a time") {
+  Rng a(9);
+  Rng b(9);
+  std::vector<float> batch(4099);  // not a multiple of four: the tail goes one at a time
+  b.fill_exponential(batch.data(), batch.size());
+  std::size_t differ = 0;
+  for (const float x : batch) differ += x != a.exponential_f() ? 1U : 0U;
+  CHECK(differ == 0);
+  CHECK(a.next() == b.next());  // the same number of draws
+  for (float x = 1e-7F; x < 1e9F; x *= 1.0007F) {
+    const Float4 v = {x, 0.5F * x, 1.41421356F, 1.4142137F};
+    const Float4 l = fast_ln4(v);
+    for (int i = 0; i < 4; ++i) REQUIRE(l[i] == fast_ln(v[i]));
+  }
+}

@@ -41,7 +41,7 @@ Extremes measure(const Trajectory& t) {
 TEST_CASE("trajectories respect speed and yaw-rate and acceleration limits in every world") {
   const TrajectoryLimits lim;
   for (const auto kind : {WorldKind::Urban, WorldKind::Suburban, WorldKind::OpenRoad, WorldKind::Tunnel,
-                          WorldKind::Parking}) {
+                          WorldKind::Parking, WorldKind::Posts}) {
     WorldOptions o;
     o.route_length_m = 1200.0;
     const World w = make_world(kind, 11, o);

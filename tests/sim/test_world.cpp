@@ -5,23 +5,14 @@
 
 #include "cfear/sim/world.hpp"
 #include "cfear/sim/world_index.hpp"
+#include "sim_test_helpers.hpp"
 
 using namespace cfear::sim;
-
-namespace {
-double distance_to_route(const World& w, Vec2 p) {
-  double best = 1e9;
-  for (double s = 0.0; s <= w.route.length(); s += 0.25) {
-    const PathPoint q = w.route.at(s);
-    best = std::min(best, std::hypot(p.x - q.x, p.y - q.y));
-  }
-  return best;
-}
-}  // namespace
+using cfear::sim::test::distance_to_route;
 
 TEST_CASE("worlds are deterministic and non-empty and keep the road clear") {
   for (const auto kind : {WorldKind::Urban, WorldKind::Suburban, WorldKind::OpenRoad, WorldKind::Tunnel,
-                          WorldKind::Parking}) {
+                          WorldKind::Parking, WorldKind::Posts}) {
     WorldOptions o;
     o.route_length_m = 600.0;
     const World a = make_world(kind, 9, o);

@@ -22,13 +22,23 @@ struct SimOptions {
   double length_m = 2000.0;
   double duration_s = 0.0;
   std::uint32_t moving_vehicles = 0;
+  std::uint32_t crossing_vehicles = 0;
+  std::uint32_t pacing_vehicles = 0;
   std::string sensor = "cts350x";
   std::string out;
   double max_speed = 15.0;
   double max_yaw_rate_deg = 40.0;
   double max_lateral_accel = 3.0;
+  double accel = 1.5;
+  double decel = 2.5;
+  double start_speed = 0.0;
+  double stop_every_m = 0.0;
+  double stop_s = 5.0;
+  bool speed_changes = false;
+  double rain = 0.0;
   bool ignore_speed_limit = false;
   bool clockwise = false;
+  unsigned jobs = 1;
   std::uint32_t stats_scans = 0;
   std::string compare;
   bool quiet = false;
@@ -43,11 +53,20 @@ int run(const SimOptions& o) {
   spec.length_m = o.length_m;
   spec.duration_s = o.duration_s;
   spec.moving_vehicles = o.moving_vehicles;
+  spec.crossing_vehicles = o.crossing_vehicles;
+  spec.pacing_vehicles = o.pacing_vehicles;
+  spec.stop_every_m = o.stop_every_m;
+  spec.stop_s = o.stop_s;
+  spec.speed_changes = o.speed_changes;
   spec.sensor = o.sensor;
+  spec.rain_mm_per_h = o.rain;
   spec.clockwise = o.clockwise;
   spec.limits.max_speed = o.max_speed;
   spec.limits.max_yaw_rate = deg2rad(o.max_yaw_rate_deg);
   spec.limits.max_lateral_accel = o.max_lateral_accel;
+  spec.limits.max_accel = o.accel;
+  spec.limits.max_decel = o.decel;
+  spec.limits.start_speed = o.start_speed;
   spec.limits.obey_world_speed_limit = !o.ignore_speed_limit;
   const auto sequence = std::make_shared<const Sequence>(spec);
   const auto t0 = std::chrono::steady_clock::now();
@@ -84,7 +103,7 @@ int run(const SimOptions& o) {
       if (o.quiet || (p.done % 20 != 0 && p.done != p.total)) return;
       std::fprintf(stderr, "\rsim: scan %zu/%zu, %.1f s", p.done, p.total, elapsed());
       if (p.done == p.total) std::fprintf(stderr, "\n");
-    });
+    }, o.jobs);
     if (!o.quiet) std::fprintf(stderr, "sim: wrote %s in %.1f s\n", o.out.c_str(), elapsed());
   }
   return 0;
@@ -95,17 +114,31 @@ int run(const SimOptions& o) {
 void add_sim_command(CLI::App& app) {
   auto opts = std::make_shared<SimOptions>();
   CLI::App* sub = app.add_subcommand("sim", "Simulate a Navtech radar sequence (Oxford format + ground truth)");
-  sub->add_option("--world", opts->world, "urban | suburban | open-road | tunnel | parking")
-      ->check(CLI::IsMember({"urban", "suburban", "open-road", "tunnel", "parking"}));
+  sub->add_option("--world", opts->world, "urban | suburban | open-road | tunnel | parking | posts")
+      ->check(CLI::IsMember({"urban", "suburban", "open-road", "tunnel", "parking", "posts"}));
   sub->add_option("--seed", opts->seed, "world, trajectory and noise seed");
   auto* length = sub->add_option("--length-m", opts->length_m, "route length to drive (m)")->check(CLI::Range(50.0, 1e6));
   sub->add_option("--duration-s", opts->duration_s, "drive for this long instead (s)")
       ->check(CLI::Range(2.0, 1e6))
       ->excludes(length);
-  sub->add_option("--moving-vehicles", opts->moving_vehicles, "number of other moving vehicles");
+  sub->add_option("--moving-vehicles", opts->moving_vehicles, "vehicles driving along the route, half oncoming");
+  sub->add_option("--crossing-vehicles", opts->crossing_vehicles,
+                  "vehicles crossing the route (on the cross streets of urban and parking)");
+  sub->add_option("--pacing-vehicles", opts->pacing_vehicles, "vehicles alongside, driving at the ego's speed");
   sub->add_option("--sensor", opts->sensor, "cts350x | cir204")->check(CLI::IsMember({"cts350x", "cir204"}));
   sub->add_option("--out", opts->out, "output folder (Oxford layout)");
-  sub->add_option("--max-speed", opts->max_speed, "m/s")->check(CLI::Range(0.5, 20.0));
+  sub->add_option("--max-speed", opts->max_speed, "m/s")->check(CLI::Range(0.5, 30.0));
+  sub->add_option("--accel", opts->accel, "largest acceleration, m/s^2")->check(CLI::Range(0.5, 5.0));
+  sub->add_option("--decel", opts->decel, "largest braking deceleration, m/s^2")->check(CLI::Range(0.5, 8.0));
+  sub->add_option("--start-speed", opts->start_speed, "m/s at the first scan (default: from a standstill)")
+      ->check(CLI::Range(0.0, 30.0));
+  sub->add_flag("--speed-changes", opts->speed_changes,
+                "cruise speed alternates between slow (25-50 %) and full every 50-120 m");
+  sub->add_option("--stop-every-m", opts->stop_every_m, "stop-and-go: also stop about every this many metres")
+      ->check(CLI::Range(20.0, 1e6));
+  sub->add_option("--stop-s", opts->stop_s, "standstill at each --stop-every-m stop (s)")->check(CLI::Range(0.5, 120.0));
+  sub->add_option("--rain", opts->rain, "rain rate, mm/h: noise, rain clutter and attenuation up")
+      ->check(CLI::Range(0.0, 100.0));
   sub->add_option("--max-yaw-rate", opts->max_yaw_rate_deg, "deg/s")->check(CLI::Range(1.0, 40.0));
   sub->add_option("--max-lateral-accel", opts->max_lateral_accel, "m/s^2")->check(CLI::Range(0.5, 9.0));
   sub->add_flag("--ignore-speed-limit", opts->ignore_speed_limit, "drive at --max-speed even where the world's roads are slower");
@@ -114,6 +147,8 @@ void add_sim_command(CLI::App& app) {
   sub->add_option("--compare", opts->compare, "with --stats: a real MulRan ray CSV to compare against")
       ->check(CLI::ExistingFile);
   sub->add_flag("--quiet", opts->quiet, "no progress on stderr");
+  sub->add_option("--jobs", opts->jobs, "render scans on this many threads (the output is the same for any number)")
+      ->check(CLI::Range(1U, 64U));
   sub->callback([opts, sub] {
     if (opts->out.empty() && opts->stats_scans == 0) {
       throw CLI::RequiredError("sim needs --out DIR and/or --stats N");

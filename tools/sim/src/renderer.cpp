@@ -8,6 +8,13 @@
 
 namespace cfear::sim {
 
+namespace {
+// Output units to the 8-bit sample: rounded, clipped at 255.
+std::uint8_t output_byte(float units) noexcept {
+  return static_cast<std::uint8_t>(std::min(255.0F, units + 0.5F));
+}
+}  // namespace
+
 std::int64_t azimuth_stamp_ns(const SensorModel& sensor, std::int64_t scan_start_ns, std::uint32_t i) noexcept {
   const double offset_ns = static_cast<double>(sensor.rotation_period_ns()) * static_cast<double>(i) /
                            static_cast<double>(sensor.info.azimuths);
@@ -28,7 +35,11 @@ std::int64_t scan_reference_ns(const SensorModel& sensor, std::int64_t scan_star
 }
 
 ScanRenderer::ScanRenderer(const World& world, SensorModel sensor, std::uint64_t seed)
-    : world_(&world), sensor_(std::move(sensor)), seed_(seed), index_(world.primitives) {
+    : world_(&world),
+      sensor_(std::move(sensor)),
+      seed_(seed),
+      index_(world.primitives),
+      attenuation_per_m_(sensor_.attenuation_db_per_km * 1e-3 * std::log(10.0) / 10.0) {
   scratch_ = index_.make_scratch();
   const double main_half = deg2rad(sensor_.main_lobe_half_span_deg);
   const double main_step = deg2rad(sensor_.main_step_deg);
@@ -53,13 +64,15 @@ ScanRenderer::ScanRenderer(const World& world, SensorModel sensor, std::uint64_t
   }
   const std::size_t bins = sensor_.info.bins;
   profile_.assign(bins, 0.0F);
+  exponential_.assign(bins, 0.0F);
   clutter_.assign(bins, 0.0F);
   leakage_.assign(bins, 0.0F);
   for (std::size_t j = 0; j < bins; ++j) {
     const double r = sensor_.info.range_offset_m + sensor_.info.range_resolution_m * (static_cast<double>(j) + 0.5);
     const double rp = sensor_.clutter_peak_range_m;
     const double shape = r < rp ? (r / rp) * (r / rp) : std::exp(-(r - rp) / sensor_.clutter_falloff_m);
-    clutter_[j] = static_cast<float>(sensor_.clutter_peak * shape);
+    const double rain = sensor_.volume_clutter_at_10m * std::min(1.0, 10.0 / r);
+    clutter_[j] = static_cast<float>((sensor_.clutter_peak * shape + rain) * std::exp(-attenuation_per_m_ * r));
     if (j < sensor_.leakage_units.size()) {
       leakage_[j] = static_cast<float>(std::exp(sensor_.leakage_units[j] / sensor_.units_per_neper));
     }
@@ -67,7 +80,9 @@ ScanRenderer::ScanRenderer(const World& world, SensorModel sensor, std::uint64_t
   speckle_.resize(static_cast<std::size_t>(static_cast<double>(bins) / sensor_.speckle_knot_bins) + 3);
   quant_.resize(65536);
   for (std::size_t a = 0; a < quant_.size(); ++a) {
-    quant_[a] = a <= 1 ? 0.0F : static_cast<float>(sensor_.units_per_neper * std::log(static_cast<double>(a)));
+    const float units =
+        a <= 1 ? 0.0F : static_cast<float>(sensor_.units_per_neper * std::log(static_cast<double>(a)));
+    quant_[a] = output_byte(units);
   }
   vehicles_.resize(world.vehicles.size());
 }
@@ -90,7 +105,8 @@ double ScanRenderer::log_return(const RayHit& h, double range_m) const noexcept 
     units -= sensor_.near_loss_units * f * f;
   }
   const double exponent = 1.0 + 6.0 * static_cast<double>(h.material->specularity);
-  return units / sensor_.units_per_neper + exponent * std::log(std::max(h.cos_incidence, 1e-3));
+  return units / sensor_.units_per_neper + exponent * std::log(std::max(h.cos_incidence, 1e-3)) -
+         attenuation_per_m_ * range_m;
 }
 
 void ScanRenderer::deposit(double range_m, double log_power) {
@@ -121,6 +137,7 @@ void ScanRenderer::cast_with_vehicles(Vec2 o, Vec2 d, double max_range, double h
   const double blocked = through >= kMinTransmission ? max_range : hits.back().t;
   bool added = false;
   for (const VehicleBox& v : vehicles_) {
+    if (!v.drawn) continue;
     const Vec2 oc = v.centre - o;
     const double along = dot(oc, d);
     if (along < -v.radius || along - v.radius > blocked || std::abs(cross(d, oc)) > v.radius) continue;
@@ -166,16 +183,21 @@ void ScanRenderer::render(const Trajectory& trajectory, std::int64_t scan_start_
     out.azimuth_rad[i] = theta;
     out.stamp_ns[i] = t;
     const double t_s = (static_cast<double>(t) - t_origin) * 1e-9;
+    const Pose pose = trajectory.pose_at(t);
+    const double ego_s = vehicles_.empty() ? 0.0 : trajectory.sample_at(t).s;
     for (std::size_t v = 0; v < vehicles_.size(); ++v) {
       const MovingVehicle& mv = world_->vehicles[v];
-      const Pose p = world_->vehicle_pose(mv, t_s);
-      std::vector<Primitive> sides;
-      add_box(sides, {p.x, p.y}, p.yaw, mv.length, mv.width, materials::car);
+      const Pose p = world_->vehicle_pose(mv, t_s, ego_s);
+      box_.clear();
+      add_box(box_, {p.x, p.y}, p.yaw, mv.length, mv.width, materials::car);
       vehicles_[v].centre = {p.x, p.y};
       vehicles_[v].radius = 0.5 * std::hypot(mv.length, mv.width);
-      std::copy(sides.begin(), sides.end(), vehicles_[v].sides.begin());
+      std::copy(box_.begin(), box_.end(), vehicles_[v].sides.begin());
+      // Vehicles drive through each other: one that would hold the sensor is not drawn.
+      const Vec2 d = Vec2{pose.x, pose.y} - vehicles_[v].centre;
+      vehicles_[v].drawn = std::abs(dot(d, unit(p.yaw))) > 0.5 * mv.length + 0.5 ||
+                           std::abs(dot(d, unit(p.yaw + kPi / 2.0))) > 0.5 * mv.width + 0.5;
     }
-    const Pose pose = trajectory.pose_at(t);
     const double beam = pose.yaw + (sensor_.clockwise ? -theta : theta);
     render_azimuth(pose, beam, mix_seed(seed_, mix_seed(static_cast<std::uint64_t>(scan_start_ns), i)),
                    &out.bins8[static_cast<std::size_t>(i) * bins]);
@@ -245,21 +267,21 @@ void ScanRenderer::render_azimuth(const Pose& pose, double beam_angle, std::uint
   const auto knee = static_cast<float>(sensor_.saturation_knee);
   const float headroom = 255.0F - knee;
   const std::size_t bins = profile_.size();
+  rng.fill_exponential(exponential_.data(), bins);  // the per-bin noise draws, in bin order
   for (std::size_t j = 0; j < bins; ++j) {
     const float u = static_cast<float>(j) * inv_knot;
     const auto k = static_cast<std::size_t>(u);
     const float f = u - static_cast<float>(k);
     const float speck = speckle_[k] + f * (speckle_[k + 1] - speckle_[k]);
     const float clutter = clutter_[j] * clutter_gain * (j > occluded_bin ? 0.05F : 1.0F);
-    const float p = profile_[j] * speck + (noise + clutter) * rng.exponential_f() + leakage_[j];
-    float units;
+    const float p = profile_[j] * speck + (noise + clutter) * exponential_[j] + leakage_[j];
     if (p < 65536.0F) {
-      units = quant_[static_cast<std::size_t>(p)];
+      row[j] = quant_[static_cast<std::size_t>(p)];
     } else {
-      units = c * fast_ln(p);
+      float units = c * fast_ln(p);
       if (units > knee) units = knee + headroom * std::tanh((units - knee) / headroom);
+      row[j] = output_byte(units);
     }
-    row[j] = static_cast<std::uint8_t>(std::min(255.0F, units + 0.5F));
   }
 }
 

@@ -1,5 +1,7 @@
 #include "cfear/sim/sensor_model.hpp"
 
+#include <cmath>
+
 namespace cfear::sim {
 
 std::optional<SensorModel> sensor_preset(std::string_view name) {
@@ -24,6 +26,13 @@ std::optional<SensorModel> sensor_preset(std::string_view name) {
     return std::nullopt;
   }
   return m;
+}
+
+void apply_rain(SensorModel& sensor, double mm_per_h) {
+  if (!(mm_per_h > 0.0)) return;
+  sensor.noise_mean *= 1.0 + mm_per_h / 20.0;
+  sensor.volume_clutter_at_10m = std::pow(mm_per_h, 0.7);
+  sensor.attenuation_db_per_km = 2.0 * 0.9 * std::pow(mm_per_h, 0.75);
 }
 
 }  // namespace cfear::sim

@@ -13,6 +13,7 @@ SensorModel sensor_for(const SequenceSpec& spec) {
   if (!s) throw std::invalid_argument("unknown sensor '" + spec.sensor + "' (expected cts350x or cir204)");
   s->clockwise = spec.clockwise;
   s->info.clockwise = spec.clockwise;
+  apply_rain(*s, spec.rain_mm_per_h);
   return *s;
 }
 
@@ -21,6 +22,11 @@ World world_for(const SequenceSpec& spec) {
   // A duration-limited sequence needs enough road for the time at top speed.
   o.route_length_m = spec.duration_s > 0.0 ? std::max(200.0, spec.duration_s * spec.limits.max_speed) : spec.length_m;
   o.moving_vehicles = spec.moving_vehicles;
+  o.crossing_vehicles = spec.crossing_vehicles;
+  o.pacing_vehicles = spec.pacing_vehicles;
+  o.stop_every_m = spec.stop_every_m;
+  o.stop_s = spec.stop_s;
+  o.speed_changes = spec.speed_changes;
   return make_world(spec.world, spec.seed, o);
 }
 }  // namespace

@@ -36,17 +36,22 @@ Pose Trajectory::pose_at(std::int64_t t_ns) const noexcept {
 
 namespace {
 
-// Highest speed allowed by curvature at every `step` metres (looking 2 m either side), then
-// lowered so it can always be reached by braking at `decel`.
-std::vector<double> speed_limits(const Path& route, const TrajectoryLimits& lim, double vmax, double step,
+// Highest speed allowed by curvature (looking 2 m either side) and the driver's speed zones at
+// every `step` metres, then lowered so it can always be reached by braking at `decel`.
+std::vector<double> speed_limits(const World& world, const TrajectoryLimits& lim, double vmax, double step,
                                  double decel) {
+  const Path& route = world.route;
   const auto n = static_cast<std::size_t>(route.length() / step) + 1;
   std::vector<double> v(n + 1, vmax);
+  auto zone = world.speed_zones.begin();
+  double cruise = vmax;
   for (std::size_t i = 0; i < n; ++i) {
     const double s = static_cast<double>(i) * step;
+    for (; zone != world.speed_zones.end() && zone->s <= s; ++zone) cruise = zone->fraction * vmax;
+    v[i] = cruise;
     double k = 0.0;
     for (double d = -2.0; d <= 2.0; d += 0.5) k = std::max(k, std::abs(route.at(s + d).curvature));
-    if (k > 1e-9) v[i] = std::min({vmax, std::sqrt(lim.max_lateral_accel / k), lim.max_yaw_rate / k});
+    if (k > 1e-9) v[i] = std::min({cruise, std::sqrt(lim.max_lateral_accel / k), lim.max_yaw_rate / k});
   }
   v[n] = 0.0;  // the route ends at a standstill
   for (std::size_t i = n; i-- > 0;) v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * decel * step));
@@ -60,7 +65,7 @@ Trajectory make_trajectory(const World& world, const TrajectoryLimits& lim, std:
   const double vmax = lim.obey_world_speed_limit ? std::min(lim.max_speed, world.speed_limit) : lim.max_speed;
   const double plan_decel = 0.8 * lim.max_decel;  // margin for the jerk-limited controller
   const double step = 0.5;
-  const std::vector<double> vlim = speed_limits(world.route, lim, vmax, step, plan_decel);
+  const std::vector<double> vlim = speed_limits(world, lim, vmax, step, plan_decel);
   const double len = world.route.length();
   const double dt = static_cast<double>(dt_ns) * 1e-9;
   const double jerk = 4.0;  // m/s^3
@@ -81,6 +86,7 @@ Trajectory make_trajectory(const World& world, const TrajectoryLimits& lim, std:
     }
     return lim_v;
   };
+  v = std::min(lim.start_speed, allowed(0.0));  // a flying start, when asked for
   const double max_t = max_duration_s > 0.0 ? max_duration_s : 1e9;
   for (double t = 0.0; t <= max_t; t += dt) {
     out.push_back({s, v, a, v * world.route.at(s).curvature});

@@ -16,7 +16,8 @@ constexpr KindName kKindNames[] = {{WorldKind::Urban, "urban"},
                                    {WorldKind::Suburban, "suburban"},
                                    {WorldKind::OpenRoad, "open-road"},
                                    {WorldKind::Tunnel, "tunnel"},
-                                   {WorldKind::Parking, "parking"}};
+                                   {WorldKind::Parking, "parking"},
+                                   {WorldKind::Posts, "posts"}};
 }  // namespace
 
 std::optional<WorldKind> parse_world_kind(std::string_view name) noexcept {
@@ -60,16 +61,6 @@ void add_box(std::vector<Primitive>& out, Vec2 centre, double heading, double le
   for (int i = 0; i < 4; ++i) add_segment(out, c[i], c[(i + 1) % 4], material);
 }
 
-Pose World::vehicle_pose(const MovingVehicle& v, double t_s) const noexcept {
-  const double len = route.length();
-  double s = v.s0 + (v.oncoming ? -1.0 : 1.0) * v.speed * t_s;
-  s = std::fmod(s, len);
-  if (s < 0.0) s += len;
-  const PathPoint p = route.at(s);
-  const Vec2 n = unit(p.heading + kPi / 2.0);
-  return {p.x + v.lateral * n.x, p.y + v.lateral * n.y, p.heading + (v.oncoming ? kPi : 0.0)};
-}
-
 World make_world(WorldKind kind, std::uint64_t seed, const WorldOptions& options) {
   World world;
   world.kind = kind;
@@ -80,16 +71,8 @@ World make_world(WorldKind kind, std::uint64_t seed, const WorldOptions& options
   } else {
     detail::build_road_world(world, rng, options);
   }
-  // Moving traffic: half with the route direction (right lane), half oncoming (left lane).
-  const bool parking = kind == WorldKind::Parking;
-  for (std::uint32_t i = 0; i < options.moving_vehicles; ++i) {
-    MovingVehicle v;
-    v.s0 = rng.uniform(0.0, world.route.length());
-    v.oncoming = (i % 2) == 1;
-    v.speed = parking ? rng.uniform(1.5, 4.0) : rng.uniform(6.0, 14.0);
-    v.lateral = (v.oncoming ? 1.0 : -1.0) * (parking ? 2.3 : 3.5);
-    world.vehicles.push_back(v);
-  }
+  detail::add_traffic(world, rng, options);
+  detail::add_driving_plan(world, options);
   return world;
 }
 

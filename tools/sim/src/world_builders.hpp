@@ -25,7 +25,14 @@ class RouteClearance {
 
 // Urban blocks and parking lots: a street grid, a random walk along it.
 void build_grid_world(World& world, Rng& rng, const WorldOptions& options);
-// Suburban streets, open road and tunnels: one long winding road with roadside objects.
+// Suburban streets, open road, tunnels and the posts-only road: one long winding road with
+// roadside objects.
 void build_road_world(World& world, Rng& rng, const WorldOptions& options);
+
+// Moving vehicles along the route (drawn from `rng`, as they always were), then the crossing
+// and pacing ones (from streams of their own, so adding them changes nothing else).
+void add_traffic(World& world, Rng& rng, const WorldOptions& options);
+// The stop-and-go stops and the speed changes of `options` (streams of their own).
+void add_driving_plan(World& world, const WorldOptions& options);
 
 }  // namespace cfear::sim::detail

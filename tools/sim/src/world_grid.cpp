@@ -55,6 +55,10 @@ void build_route(World& world, Rng& rng, const GridParams& g, double length) {
     const double block = (dir % 2 == 0) ? g.block_x : g.block_y;
     const double run = block - (turned_last ? d_turn : 0.0) - (turn != 0 ? d_turn : 0.0);
     world.route.straight(run);
+    // The intersection this street leads to, and the street crossing it there.
+    const PathPoint end = world.route.at(world.route.length());
+    world.crossings.push_back(
+        {Vec2{end.x, end.y} + (turn != 0 ? d_turn : 0.0) * unit(end.heading), end.heading + kPi / 2.0});
     if (rng.chance(g.p_stop)) {
       world.stops.push_back({world.route.length(), rng.uniform(g.stop_min_s, g.stop_max_s)});
     }

@@ -1,6 +1,6 @@
-// Suburban streets, open road and tunnels: one long winding road. Roadside objects are placed
-// in the road's own (arc length, lateral offset) coordinates and dropped where another part of
-// the road passes too close.
+// Suburban streets, open road, tunnels and the posts-only road: one long winding road. Roadside
+// objects are placed in the road's own (arc length, lateral offset) coordinates and dropped where
+// another part of the road passes too close.
 #include <algorithm>
 #include <cmath>
 
@@ -30,6 +30,7 @@ void build_route(World& world, Rng& rng, double length) {
         if (rng.chance(0.15)) world.stops.push_back({r.length() + 5.0, rng.uniform(2.0, 6.0)});
         break;
       case WorldKind::OpenRoad:
+      case WorldKind::Posts:
         r.straight(rng.uniform(200.0, 600.0));
         r.turn(sign * deg2rad(rng.uniform(5.0, 40.0)), rng.uniform(200.0, 600.0), 60.0);
         break;
@@ -137,6 +138,16 @@ void open_road_side(std::vector<Primitive>& out, Rng& rng, const RoadFrame& f, c
   }
 }
 
+// The sparsest road: delineator posts every 50 m on both sides (placed with a metre of slack
+// along the road and 0.3 m across it, as real ones are), and nothing else.
+void posts_side(std::vector<Primitive>& out, Rng& rng, const RoadFrame& f, const RouteClearance& clear,
+                double len, double side) {
+  for (double s = rng.uniform(0.0, 50.0); s < len; s += 50.0) {
+    const Vec2 c = f.at(s + rng.uniform(-1.0, 1.0), side * (6.0 + rng.uniform(-0.3, 0.3)));
+    if (clear.clear(c, 5.0)) add_circle(out, c, 0.06, materials::reflector_post);
+  }
+}
+
 // A road tunnel: smooth walls along the whole route, so the walls constrain only the
 // cross-track position and the heading; along the track there are only the sparse fixtures a
 // real tunnel has (emergency niches about every 150 m, alternating sides, and a wall-mounted
@@ -196,6 +207,10 @@ void build_road_world(World& world, Rng& rng, const WorldOptions& options) {
     case WorldKind::OpenRoad:
       open_road_side(out, rng, frame, clear, len, 1.0);
       open_road_side(out, rng, frame, clear, len, -1.0);
+      break;
+    case WorldKind::Posts:
+      posts_side(out, rng, frame, clear, len, 1.0);
+      posts_side(out, rng, frame, clear, len, -1.0);
       break;
     default:
       tunnel_side(out, rng, frame, clear, len, 1.0);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cfear/datasets/radar_source.hpp"
+#include "cfear/sim/render_scans.hpp"
 #include "cfear/sim/sequence.hpp"
 
 namespace cfear::sim {
@@ -24,14 +25,11 @@ inline std::int64_t scan_file_stamp_us(const datasets::OwnedScan& scan) noexcept
   return scan.scan_stamp_ns / 1000;
 }
 
-struct WriteProgress {
-  std::size_t done = 0;
-  std::size_t total = 0;
-};
-
 // Renders and writes a whole sequence into `dir` as Oxford lays it out: radar/<us>.png, radar.timestamps,
-// gt/radar_odometry.csv, gt/poses_kitti.txt, gt/poses_tum.txt and sequence.txt.
+// gt/radar_odometry.csv, gt/poses_kitti.txt, gt/poses_tum.txt and sequence.txt. Scans are rendered
+// and written on `jobs` threads; the files are the same for any number. `progress` is called on
+// the calling thread (render_scans).
 void write_oxford_sequence(const std::shared_ptr<const Sequence>& sequence, const std::filesystem::path& dir,
-                           const std::function<void(const WriteProgress&)>& progress = {});
+                           const std::function<void(const WriteProgress&)>& progress = {}, unsigned jobs = 1);
 
 }  // namespace cfear::sim

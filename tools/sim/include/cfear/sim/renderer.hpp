@@ -43,6 +43,7 @@ class ScanRenderer {
     Vec2 centre;
     double radius;
     std::array<Primitive, 4> sides;
+    bool drawn = true;
   };
   void render_azimuth(const Pose& pose, double beam_angle, std::uint64_t seed, std::uint8_t* row);
   void deposit(double range_m, double log_power);
@@ -54,17 +55,20 @@ class ScanRenderer {
   SensorModel sensor_;
   std::uint64_t seed_;
   WorldIndex index_;
+  double attenuation_per_m_;           // two-way, natural log of power per metre (rain)
   RayScratch scratch_;
   std::vector<SubRay> sub_rays_;
   std::vector<VehicleBox> vehicles_;   // at the current azimuth's time
+  std::vector<Primitive> box_;         // scratch for add_box
   static constexpr int kPhases = 16;   // sub-bin positions of the peak-shape table
   int kernel_half_ = 0;
   std::vector<float> kernel_;          // kPhases x (2 * kernel_half_ + 1)
   std::vector<float> profile_;         // linear signal power per bin (current azimuth)
+  std::vector<float> exponential_;     // the noise's exponential draws per bin (current azimuth)
   std::vector<float> clutter_;         // mean ground-clutter power per bin
   std::vector<float> leakage_;         // leakage power per bin
   std::vector<float> speckle_;         // knot values
-  std::vector<float> quant_;           // amplitude count -> output units, small counts
+  std::vector<std::uint8_t> quant_;    // amplitude count -> 8-bit output, small counts
 };
 
 }  // namespace cfear::sim

@@ -3,6 +3,7 @@
 // seeded from (sequence seed, time) so a scan renders to the same bytes no matter which scans
 // were rendered before it or in which order.
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -36,6 +37,26 @@ inline float fast_ln(float x) noexcept {
   return static_cast<float>(exponent) * 0.69314718F + ln_m;
 }
 
+// fast_ln of four floats at once (GCC/Clang vector extensions: SSE2 on x86-64, NEON on arm64),
+// the same IEEE operations in the same order, so bit-identical to fast_ln on each lane.
+typedef float Float4 __attribute__((vector_size(16)));
+typedef std::int32_t Int4 __attribute__((vector_size(16)));
+inline Float4 fast_ln4(Float4 x) noexcept {
+  Int4 bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  Int4 exponent = ((bits >> 23) & 0xff) - 127;
+  const Int4 mantissa_bits = (bits & 0x007fffff) | 0x3f800000;
+  Float4 m;
+  std::memcpy(&m, &mantissa_bits, sizeof m);
+  const Int4 big = m > 1.41421356F;  // -1 (all bits) where true
+  m = big ? m * 0.5F : m;
+  exponent -= big;
+  const Float4 z = (m - 1.0F) / (m + 1.0F);
+  const Float4 z2 = z * z;
+  const Float4 ln_m = 2.0F * z * (1.0F + z2 * (1.0F / 3.0F + z2 * (0.2F + z2 * (1.0F / 7.0F))));
+  return __builtin_convertvector(exponent, Float4) * 0.69314718F + ln_m;
+}
+
 // xoshiro256+ : enough quality for noise and speckle, a handful of cycles per draw.
 class Rng {
  public:
@@ -65,6 +86,18 @@ class Rng {
   }
   // Exponential with mean 1 (the power of a Rayleigh-distributed amplitude).
   float exponential_f() noexcept { return -fast_ln(uniform_open_f()); }
+  // out[i] = exponential_f() for i = 0 … n-1 (the same numbers), four logarithms at a time.
+  void fill_exponential(float* out, std::size_t n) noexcept {
+    for (std::size_t i = 0; i < n; ++i) out[i] = uniform_open_f();
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      Float4 v;
+      std::memcpy(&v, out + i, sizeof v);
+      v = -fast_ln4(v);
+      std::memcpy(out + i, &v, sizeof v);
+    }
+    for (; i < n; ++i) out[i] = -fast_ln(out[i]);
+  }
   bool chance(double p) noexcept { return uniform() < p; }
   int integer(int lo, int hi) noexcept {  // inclusive
     return lo + static_cast<int>(uniform() * static_cast<double>(hi - lo + 1));

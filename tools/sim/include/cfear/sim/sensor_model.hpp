@@ -40,6 +40,10 @@ struct SensorModel {
   double ghost_loss_units = 22.0;         // multipath ghost, below the direct return
   double saturation_knee = 205.0;         // soft receiver compression above this
   std::vector<double> leakage_units;      // near-range leakage, per bin from bin 0
+  // Weather (apply_rain): two-way attenuation of every return and of the clutter, and volume
+  // clutter (rain backscatter), mean power at ranges up to 10 m, falling as 1/range beyond.
+  double attenuation_db_per_km = 0.0;
+  double volume_clutter_at_10m = 0.0;
 
   double max_range_m() const noexcept {
     return info.range_offset_m + info.range_resolution_m * static_cast<double>(info.bins);
@@ -51,5 +55,11 @@ struct SensorModel {
 
 // "cts350x" (Oxford Radar RobotCar) or "cir204" (MulRan); nullopt otherwise.
 std::optional<SensorModel> sensor_preset(std::string_view name);
+
+// Rain of `mm_per_h` (0: none, nothing changes): the receiver noise × (1 + R/20), rain
+// backscatter R^0.7 counts up to 10 m falling as 1/range, and two-way attenuation 1.8·R^0.75 dB/km
+// (twice the ≈ 0.9·R^0.75 dB/km one-way often quoted near 77 GHz). A stress model, not calibrated
+// against real rain data (we have none).
+void apply_rain(SensorModel& sensor, double mm_per_h);
 
 }  // namespace cfear::sim

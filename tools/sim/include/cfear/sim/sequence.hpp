@@ -20,8 +20,14 @@ struct SequenceSpec {
   std::uint64_t seed = 1;
   double length_m = 2000.0;       // route length; the sequence drives all of it
   double duration_s = 0.0;        // > 0: stop after this long instead
-  std::uint32_t moving_vehicles = 0;
+  std::uint32_t moving_vehicles = 0;    // along the route, half oncoming
+  std::uint32_t crossing_vehicles = 0;  // across the route
+  std::uint32_t pacing_vehicles = 0;    // alongside the ego vehicle at its speed
+  double stop_every_m = 0.0;            // > 0: stop-and-go, a stop about this often …
+  double stop_s = 5.0;                  //   … standing still this long
+  bool speed_changes = false;           // cruise speed alternates between slow and full
   std::string sensor = "cts350x"; // sensor_preset() name
+  double rain_mm_per_h = 0.0;     // apply_rain() to the sensor
   TrajectoryLimits limits;
   bool clockwise = false;
   std::int64_t start_ns = 1'600'000'000'000'000'000;  // 2020-09-13, a plausible UNIX time

@@ -1,7 +1,7 @@
 #pragma once
 // The ego vehicle's motion along a world's route: a speed profile that respects speed, yaw
-// rate, lateral and longitudinal acceleration limits and the world's stops, integrated in
-// time. pose_at() is the single source of truth for both the renderer (per azimuth) and the
+// rate, lateral and longitudinal acceleration limits, the world's stops and speed zones,
+// integrated in time. pose_at() is the single source of truth for both the renderer (per azimuth) and the
 // ground truth (per scan), so the two cannot disagree.
 #include <cstdint>
 #include <vector>
@@ -18,6 +18,7 @@ struct TrajectoryLimits {
   double max_yaw_rate = deg2rad(40.0);      // rad/s
   double max_lateral_accel = 3.0;           // m/s^2
   bool obey_world_speed_limit = true;
+  double start_speed = 0.0;                 // m/s at t = 0 (capped by what the route allows there)
 };
 
 struct TrajectorySample {
