@@ -1,6 +1,8 @@
 #include "cfear/filter.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -8,14 +10,50 @@
 namespace cfear {
 namespace {
 
-constexpr std::uint32_t kBlock = 32;  // bins tested at once for "anything >= z_min here?"
-
-// Block maximum; written as a plain loop so the compiler vectorises it.
+// 16-byte vectors of bins (GCC/Clang vector extensions).
 template <typename Bin>
-inline Bin block_max(const Bin* p) noexcept {
-  Bin m = 0;
-  for (std::uint32_t i = 0; i < kBlock; ++i) m = p[i] > m ? p[i] : m;
-  return m;
+struct Vec16;
+template <>
+struct Vec16<std::uint8_t> {
+  typedef std::uint8_t type __attribute__((vector_size(16)));
+};
+template <>
+struct Vec16<std::uint16_t> {
+  typedef std::uint16_t type __attribute__((vector_size(16)));
+};
+
+// Bins at or above `threshold` in row[first, last), appended to `out` in ascending order.
+// 16 bytes are compared at once (GCC/Clang vector extensions: SSE2 on x86-64, NEON on
+// aarch64); a lane that passes sets the top bit of its lane in the mask words, which are
+// walked with count-trailing-zeros. Real scans have ~60 such bins in ~3700.
+template <typename Bin>
+std::uint32_t collect(const Bin* row, std::uint32_t first, std::uint32_t last, Bin threshold,
+                      std::uint32_t* out) noexcept {
+  using Vec = typename Vec16<Bin>::type;
+  constexpr std::uint32_t kLanes = 16 / sizeof(Bin);
+  constexpr std::uint32_t kLaneBits = 8 * sizeof(Bin);
+  constexpr std::uint64_t kTopBits = sizeof(Bin) == 1 ? 0x8080808080808080ULL : 0x8000800080008000ULL;
+  Vec t;
+  for (std::uint32_t i = 0; i < kLanes; ++i) t[i] = threshold;
+  std::uint32_t n = 0;
+  std::uint32_t j = first;
+  for (; j + kLanes <= last; j += kLanes) {
+    Vec v;
+    std::memcpy(&v, row + j, sizeof v);
+    const auto pass = v >= t;  // all ones in a passing lane
+    std::uint64_t words[2];
+    std::memcpy(words, &pass, sizeof words);
+    if ((words[0] | words[1]) == 0) continue;
+    for (std::uint32_t w = 0; w < 2; ++w) {
+      for (std::uint64_t m = words[w] & kTopBits; m != 0; m &= m - 1) {
+        out[n++] = j + w * (kLanes / 2) + static_cast<std::uint32_t>(std::countr_zero(m)) / kLaneBits;
+      }
+    }
+  }
+  for (; j < last; ++j) {
+    if (row[j] >= threshold) out[n++] = j;
+  }
+  return n;
 }
 
 }  // namespace
@@ -37,7 +75,8 @@ BinRange gated_bins(const PolarScanView& scan, double min_range_m, double max_ra
   return {static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last)};
 }
 
-KStrongestFilter::KStrongestFilter(std::uint32_t max_bins) : candidates_(max_bins) {}
+KStrongestFilter::KStrongestFilter(std::uint32_t max_bins)
+    : candidates_(max_bins), values_(max_bins), histogram_(256, 0) {}
 
 std::uint32_t KStrongestFilter::run(const PolarScanView& scan, const FilterParams& params,
                                     std::span<PolarPoint> out) noexcept {
@@ -57,49 +96,61 @@ std::uint32_t KStrongestFilter::run_typed(const PolarScanView& scan, const Bin* 
   const BinRange gate = gated_bins(scan, params.min_range_m, params.max_range_m);
   const std::uint32_t k = params.k;
   std::uint32_t count = 0;
+  std::uint32_t* const cand = candidates_.data();
 
   for (std::uint32_t a = 0; a < scan.azimuth_count; ++a) {
     const Bin* row = bins + static_cast<std::size_t>(a) * scan.row_stride;
-    // Pass 1: collect the (few) bins >= z_min, skipping whole blocks below it.
-    std::uint32_t n = 0;
-    std::uint32_t j = gate.first;
-    for (; j + kBlock <= gate.last; j += kBlock) {
-      if (block_max(row + j) < threshold) continue;
-      for (std::uint32_t i = j; i < j + kBlock; ++i) {
-        if (row[i] >= threshold) {
-          candidates_[n++] = (static_cast<std::uint64_t>(row[i]) << 32) | (0xFFFFFFFFU - i);
-        }
-      }
-    }
-    for (; j < gate.last; ++j) {
-      if (row[j] >= threshold) {
-        candidates_[n++] = (static_cast<std::uint64_t>(row[j]) << 32) | (0xFFFFFFFFU - j);
-      }
-    }
-    // Pass 2: partial selection of the k strongest (ties: the nearer bin wins).
-    auto* begin = candidates_.data();
-    if (n > k) {
-      std::nth_element(begin, begin + (k - 1), begin + n, std::greater<>());
-      n = k;
-    }
-    std::sort(begin, begin + n, [](std::uint64_t l, std::uint64_t r) {
-      return (l & 0xFFFFFFFFU) > (r & 0xFFFFFFFFU);  // ascending bin index
-    });
+    // Pass 1: the (few) bins >= z_min, in bin order.
+    const std::uint32_t n = collect(row, gate.first, gate.last, threshold, cand);
+    // Pass 2: the k strongest of them, ties going to the nearer bin: every bin stronger than
+    // the k-th strongest intensity, and the nearest of those equal to it.
+    Bin cut = threshold;
+    std::uint32_t at_cut = n;  // how many bins of intensity `cut` are kept
+    if (n > k) select_cut(row, cand, n, k, cut, at_cut);
     for (std::uint32_t c = 0; c < n; ++c) {
+      const std::uint32_t bin = cand[c];
+      const Bin value = row[bin];
+      if (value < cut || (value == cut && at_cut == 0)) continue;
+      if (value == cut) --at_cut;
       if (count == out.size()) {
         truncated_ = true;
         return count;
       }
-      const std::uint32_t bin = 0xFFFFFFFFU - static_cast<std::uint32_t>(candidates_[c] & 0xFFFFFFFFU);
       PolarPoint& p = out[count++];
       p.range_m = scan.range_offset_m + scan.range_resolution_m * (static_cast<double>(bin) + 0.5);
       p.angle_rad = scan.azimuth_rad[a];
       p.stamp_ns = scan.stamp_ns[a];
-      p.intensity = static_cast<float>(candidates_[c] >> 32);
+      p.intensity = static_cast<float>(value);
       p.azimuth = a;
     }
   }
   return count;
 }
+
+template <typename Bin>
+void KStrongestFilter::select_cut(const Bin* row, const std::uint32_t* cand, std::uint32_t n, std::uint32_t k,
+                                  Bin& cut, std::uint32_t& at_cut) noexcept {
+  if constexpr (sizeof(Bin) == 1) {
+    // 8-bit: a histogram of the candidates' intensities, walked down from 255.
+    for (std::uint32_t c = 0; c < n; ++c) ++histogram_[row[cand[c]]];
+    std::uint32_t above = 0;
+    std::uint32_t v = 255;
+    while (above + histogram_[v] < k) above += histogram_[v--];
+    cut = static_cast<Bin>(v);
+    at_cut = k - above;
+    for (std::uint32_t c = 0; c < n; ++c) histogram_[row[cand[c]]] = 0;
+  } else {
+    // 16-bit: the k-th largest intensity by partial selection.
+    for (std::uint32_t c = 0; c < n; ++c) values_[c] = row[cand[c]];
+    std::nth_element(values_.begin(), values_.begin() + (k - 1), values_.begin() + n, std::greater<>());
+    cut = values_[k - 1];
+    at_cut = static_cast<std::uint32_t>(std::count(values_.begin(), values_.begin() + k, cut));
+  }
+}
+
+template std::uint32_t KStrongestFilter::run_typed<std::uint8_t>(const PolarScanView&, const std::uint8_t*,
+                                                                 const FilterParams&, std::span<PolarPoint>) noexcept;
+template std::uint32_t KStrongestFilter::run_typed<std::uint16_t>(const PolarScanView&, const std::uint16_t*,
+                                                                  const FilterParams&, std::span<PolarPoint>) noexcept;
 
 }  // namespace cfear

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cfear/se2.hpp"
+#include "cfear/surface_points.hpp"
 
 namespace cfear {
 
@@ -34,7 +35,18 @@ void compensate_motion(std::span<const PolarPoint> in, const Velocity2& velocity
     }
     const Eigen::Vector2d local(p.range_m * c, p.range_m * s);
     const Eigen::Vector2d q = r * local + t;
-    out[i] = {q.x(), q.y(), p.intensity};
+    out[i] = {q.x(), q.y(), p.intensity, static_cast<float>(static_cast<double>(p.stamp_ns - reference_ns) * 1e-9)};
+  }
+}
+
+void redeskew(std::span<SurfacePoint> points, const Velocity2& from, const Velocity2& to) noexcept {
+  for (SurfacePoint& sp : points) {
+    const double tau = sp.time_offset_s;
+    const SE2 change = se2_exp(to, tau) * se2_exp(from, tau).inverse();
+    const Eigen::Matrix2d r = change.R();
+    sp.mean = change * sp.mean;
+    sp.normal = r * sp.normal;
+    sp.covariance = r * sp.covariance * r.transpose();
   }
 }
 

@@ -54,6 +54,8 @@ struct Odometry::Impl {
   bool keyframe_due() const noexcept;
   // De-skew `n` polar points with `v` and extract surface points; returns their count.
   std::uint32_t surface_points(std::span<const PolarPoint> in, const Velocity2& v, std::int64_t stamp) noexcept;
+  // The current surface points, de-skewed with `from`, as if de-skewed with `to`.
+  void redeskew_surface(std::uint32_t m, const Velocity2& from, const Velocity2& to) noexcept;
   void rebuild_first_keyframe(const Velocity2& v) noexcept;
 
   Config config;
@@ -104,6 +106,12 @@ std::uint32_t Odometry::Impl::surface_points(std::span<const PolarPoint> in, con
   stage_comp_ns += t1 - t0;
   stage_surface_ns += now() - t1;
   return m;
+}
+
+void Odometry::Impl::redeskew_surface(std::uint32_t m, const Velocity2& from, const Velocity2& to) noexcept {
+  const std::int64_t t0 = now();
+  redeskew({surface.data(), m}, from, to);
+  stage_comp_ns += now() - t0;
 }
 
 void Odometry::Impl::rebuild_first_keyframe(const Velocity2& v) noexcept {
@@ -192,10 +200,18 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
       const bool redo_keyframe = first_provisional && keyframes.size() == 1;
       if (!redo_keyframe && !skew_differs(measured, deskew, half_sweep)) break;
       if (redo_keyframe) rebuild_first_keyframe(measured);
+      if (velocity_known) {
+        // A known velocity changes little from scan to scan: moving the surface points is
+        // as good as extracting them again, and costs nothing next to it.
+        redeskew_surface(m, deskew, measured);
+      } else {
+        // From no velocity to the measured one the skew changes by metres, also within one
+        // neighbourhood: de-skew the points again and extract the surface points anew.
+        m = surface_points(filtered, measured, stamp);
+        result.surface_point_count = m;
+      }
       deskew = measured;
       guess = out.pose;
-      m = surface_points(filtered, deskew, stamp);
-      result.surface_point_count = m;
       if (m < rp.min_correspondences) break;
     }
     result.quality.correspondences = out.correspondences;

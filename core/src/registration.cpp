@@ -16,24 +16,9 @@ namespace cfear {
 Registration::Registration(std::uint32_t max_source_points, std::uint32_t window,
                            std::uint32_t max_surface_points)
     : grid_(window * max_surface_points, window * max_surface_points),
-      whitening_(static_cast<std::size_t>(window) * max_surface_points, Eigen::Matrix2d::Identity()),
+      targets_(static_cast<std::size_t>(window) * max_surface_points),
       correspondences_(static_cast<std::size_t>(max_source_points) * window),
-      slot_capacity_(max_surface_points) {}
-
-Eigen::Matrix2d Registration::whitening(const SurfacePoint& t, const RegistrationParams& params) noexcept {
-  const double reg = params.p2d_regularization;
-  if (params.cost == Cost::Hybrid) {
-    const Eigen2 e = eigen_symmetric(t.covariance);
-    if (e.lambda_max > params.line_condition * std::max(e.lambda_min, 1e-12)) {
-      // A line: only the distance along the normal is measured (rank one, W^T W = n n^T / s2).
-      const double s2 = reg + std::max(e.lambda_min, 0.0);
-      return e.v_min * e.v_min.transpose() / std::sqrt(s2);
-    }
-  }
-  const Eigen::Matrix2d c = reg * Eigen::Matrix2d::Identity() + t.covariance;
-  const Eigen::LLT<Eigen::Matrix2d> llt(c.inverse());
-  return llt.info() == Eigen::Success ? Eigen::Matrix2d(llt.matrixU()) : Eigen::Matrix2d::Identity();
-}
+      terms_(static_cast<std::size_t>(max_source_points) * window) {}
 
 void Registration::set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept {
   const bool same = keyframes_ == &keyframes && target_version_ == keyframes.version() &&
@@ -47,50 +32,56 @@ void Registration::set_target(const KeyframeWindow& keyframes, const Registratio
   target_regularization_ = params.p2d_regularization;
   target_line_condition_ = params.line_condition;
   grid_cell_ = params.association_radius_m;
-  slot_capacity_ = keyframes.slot_capacity();
   grid_.clear(grid_cell_);
   const auto all = keyframes.all_points();
+  const std::uint32_t capacity = keyframes.slot_capacity();
   for (std::uint32_t slot = 0; slot < keyframes.slots(); ++slot) {
-    const std::uint32_t base = slot * slot_capacity_;
+    const std::uint32_t base = slot * capacity;
     for (std::uint32_t i = 0; i < keyframes.slot_count(slot); ++i) {
       const SurfacePoint& t = all[base + i];
+      const Eigen::Matrix2d omega =
+          target_information(params.cost, t, params.p2d_regularization, params.line_condition);
+      targets_[base + i] = {t.mean,      t.normal, omega(0, 0), omega(0, 1), omega(1, 1), t.planarity,
+                            static_cast<double>(t.count), slot};
       grid_.insert(base + i, t.mean);
-      if (params.cost == Cost::P2D || params.cost == Cost::Hybrid) whitening_[base + i] = whitening(t, params);
     }
   }
+  grid_.build();
 }
 
 std::uint32_t Registration::associate(std::span<const SurfacePoint> source, const SE2& pose, double radius,
                                       const RegistrationParams& params) noexcept {
   correspondence_count_ = 0;
   if (keyframes_ == nullptr || keyframes_->empty()) return 0;
-  const auto all = keyframes_->all_points();
   const std::uint32_t slots = std::min(keyframes_->slots(), kMaxKeyframeWindow);
   const double cos_limit = std::cos(params.normal_agreement_deg * std::numbers::pi / 180.0);
   const double r2 = radius * radius;
   const Eigen::Matrix2d rot = pose.R();
+  const std::size_t capacity = correspondences_.size();
   std::array<double, kMaxKeyframeWindow> best_d2{};
   std::array<std::uint32_t, kMaxKeyframeWindow> best{};
   for (std::uint32_t s = 0; s < source.size(); ++s) {
     const Eigen::Vector2d q = rot * source[s].mean + pose.t();
     const Eigen::Vector2d n = rot * source[s].normal;
-    best_d2.fill(r2);
-    best.fill(SpatialGrid::kNone);
+    std::fill_n(best_d2.begin(), slots, r2);
+    std::fill_n(best.begin(), slots, SpatialGrid::kNone);
     grid_.for_each_near(q, radius, [&](std::uint32_t i) {
-      const SurfacePoint& t = all[i];
+      const Target& t = targets_[i];
       const double d2 = (t.mean - q).squaredNorm();
-      const std::uint32_t slot = i / slot_capacity_;
-      if (d2 < best_d2[slot] && n.dot(t.normal) > cos_limit) {
-        best_d2[slot] = d2;
-        best[slot] = i;
+      if (d2 < best_d2[t.slot] && n.dot(t.normal) > cos_limit) {
+        best_d2[t.slot] = d2;
+        best[t.slot] = i;
       }
     });
     for (std::uint32_t k = 0; k < slots; ++k) {
-      if (best[k] == SpatialGrid::kNone || correspondence_count_ == correspondences_.size()) continue;
-      const SurfacePoint& t = all[best[k]];
+      if (best[k] == SpatialGrid::kNone || correspondence_count_ == capacity) continue;
+      const Target& t = targets_[best[k]];
       const double w = correspondence_weight(params.weighting, source[s].count, t.count, source[s].planarity,
                                              t.planarity, n.dot(t.normal));
-      correspondences_[correspondence_count_++] = {s, best[k], w};
+      correspondences_[correspondence_count_] = {s, best[k], w};
+      terms_[correspondence_count_] = {source[s].mean.x(), source[s].mean.y(), t.mean.x(), t.mean.y(),
+                                       t.o00, t.o01, t.o11, w};
+      ++correspondence_count_;
     }
   }
   return correspondence_count_;
@@ -117,47 +108,47 @@ SE2 Registration::search_initial(std::span<const SurfacePoint> source, const SE2
   return best;
 }
 
-template <typename CostPolicy>
-double Registration::evaluate(std::span<const SurfacePoint> source, const SE2& pose,
-                              const RegistrationParams& params, Eigen::Matrix3d& h,
+double Registration::evaluate(const SE2& pose, const RegistrationParams& params, Eigen::Matrix3d& h,
                               Eigen::Vector3d& g) const noexcept {
-  const auto all = keyframes_->all_points();
-  const Eigen::Matrix2d rot = pose.R();
-  Eigen::Matrix2d drot;  // dR/dyaw
-  drot << rot(0, 1), -rot(0, 0), rot(0, 0), rot(0, 1);
-  h.setZero();
-  g.setZero();
-  double cost = 0.0;
-  typename CostPolicy::Residual r;
-  typename CostPolicy::Jacobian j;
-  for (std::uint32_t c = 0; c < correspondence_count_; ++c) {
-    const Correspondence& corr = correspondences_[c];
-    const Eigen::Vector2d& p = source[corr.source].mean;
-    const SurfacePoint& t = all[corr.target];
-    const TargetView view{t.mean, t.normal, whitening_[corr.target]};
-    CostPolicy::eval(rot * p + pose.t(), drot * p, view, r, j);
-    const double e = r.norm();
-    const double w = corr.weight * robust_weight(params.loss, params.loss_scale, e);
-    cost += corr.weight * robust_cost(params.loss, params.loss_scale, e);
-    h.noalias() += w * (j.transpose() * j);
-    g.noalias() += w * (j.transpose() * r);
-  }
-  return cost;
-}
-
-double Registration::evaluate_any(std::span<const SurfacePoint> source, const SE2& pose,
-                                  const RegistrationParams& params, Eigen::Matrix3d& h,
-                                  Eigen::Vector3d& g) const noexcept {
-  switch (params.cost) {
-    case Cost::P2P:
-      return evaluate<PointToPoint>(source, pose, params, h, g);
-    case Cost::P2D:
-    case Cost::Hybrid:  // the same residual; the whitening of line targets is rank one
-      return evaluate<PointToDistribution>(source, pose, params, h, g);
-    case Cost::P2L:
+  // One loop per loss, so the loss is chosen once per evaluation, not once per residual.
+  switch (params.loss) {
+    case Loss::Huber:
+      return accumulate<HuberLoss>(pose, HuberLoss(params.loss_scale), h, g);
+    case Loss::Cauchy:
+      return accumulate<CauchyLoss>(pose, CauchyLoss(params.loss_scale), h, g);
+    case Loss::None:
       break;
   }
-  return evaluate<PointToLine>(source, pose, params, h, g);
+  return accumulate<QuadraticLoss>(pose, QuadraticLoss(params.loss_scale), h, g);
+}
+
+template <typename Kernel>
+double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h,
+                                Eigen::Vector3d& g) const noexcept {
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  // Accumulated in scalars: the upper triangle of H, then g.
+  double h00 = 0.0, h01 = 0.0, h02 = 0.0, h11 = 0.0, h12 = 0.0, h22 = 0.0;
+  double g0 = 0.0, g1 = 0.0, g2 = 0.0;
+  double cost = 0.0;
+  for (std::uint32_t k = 0; k < correspondence_count_; ++k) {
+    const Term& t = terms_[k];
+    const TermPieces q = point_to_target(c, s, pose.x, pose.y, t.px, t.py, t.tx, t.ty, t.o00, t.o01, t.o11);
+    const double w = t.weight * kernel.weight(q.e2);
+    cost += t.weight * kernel.cost(q.e2);
+    h00 += w * q.h00;
+    h01 += w * q.h01;
+    h02 += w * q.h02;
+    h11 += w * q.h11;
+    h12 += w * q.h12;
+    h22 += w * q.h22;
+    g0 += w * q.g0;
+    g1 += w * q.g1;
+    g2 += w * q.g2;
+  }
+  h << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+  g << g0, g1, g2;
+  return cost;
 }
 
 // The prior's lever arm: a yaw error of 0.1 rad costs as much as a 1 m translation error.
@@ -182,10 +173,9 @@ double add_prior(const SE2* prior, const SE2& pose, const RegistrationParams& pa
 
 }  // namespace
 
-double Registration::evaluate_total(std::span<const SurfacePoint> source, const SE2& pose,
-                                    const RegistrationParams& params, const SE2* prior, Eigen::Matrix3d& h,
-                                    Eigen::Vector3d& g) const noexcept {
-  const double cost = evaluate_any(source, pose, params, h, g);
+double Registration::evaluate_total(const SE2& pose, const RegistrationParams& params, const SE2* prior,
+                                    Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept {
+  const double cost = evaluate(pose, params, h, g);
   return cost + add_prior(prior, pose, params, h, g);
 }
 
@@ -208,13 +198,12 @@ std::uint32_t Registration::lock_degenerate(const Eigen::Matrix3d& data_informat
   return locked;
 }
 
-SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, const RegistrationParams& params,
-                        const SE2* prior, std::uint32_t& iterations) const noexcept {
+double Registration::solve(SE2& x, const RegistrationParams& params, const SE2* prior,
+                           std::uint32_t& iterations) const noexcept {
   const bool lm = params.solver == Solver::LevenbergMarquardt;
-  SE2 x = start;
   Eigen::Matrix3d h;
   Eigen::Vector3d g;
-  double cost = evaluate_total(source, x, params, prior, h, g);
+  double cost = evaluate_total(x, params, prior, h, g);
   double lambda = 1e-4;
   for (std::uint32_t it = 0; it < params.inner_iterations; ++it) {
     ++iterations;
@@ -225,7 +214,7 @@ SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, 
     const SE2 candidate{x.x + delta(0), x.y + delta(1), wrap_angle(x.yaw + delta(2))};
     Eigen::Matrix3d hc;
     Eigen::Vector3d gc;
-    const double cost_c = evaluate_total(source, candidate, params, prior, hc, gc);
+    const double cost_c = evaluate_total(candidate, params, prior, hc, gc);
     const bool small_step = delta.head<2>().norm() < 1e-6 && std::abs(delta(2)) < 1e-7;
     if (cost_c <= cost) {
       const double gain = cost - cost_c;
@@ -234,14 +223,16 @@ SE2 Registration::solve(std::span<const SurfacePoint> source, const SE2& start, 
       g = gc;
       cost = cost_c;
       lambda = std::max(lambda * 0.1, 1e-9);
-      if (small_step || gain <= 1e-12 * (cost + 1e-12)) break;
+      // Converged as Ceres (the published implementation's solver) judges it by default: the
+      // step changed the cost by less than 1e-6 of itself.
+      if (small_step || gain <= 1e-6 * cost) break;
     } else {
       if (!lm || small_step) break;
       lambda *= 10.0;
       if (lambda > 1e8) break;
     }
   }
-  return x;
+  return cost;
 }
 
 RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, const SE2& guess,
@@ -252,8 +243,6 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   SE2 x = guess;
   SE2 previous = guess;
   double previous_cost = std::numeric_limits<double>::infinity();
-  Eigen::Matrix3d h;
-  Eigen::Vector3d g;
   for (std::uint32_t pass = 0; pass < params.max_outer_passes; ++pass) {
     const double radius = params.association_radius_m * (pass == 0 ? 2.0 : 1.0);
     if (associate(source, x, radius, params) < params.min_correspondences) {
@@ -262,8 +251,8 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
       break;
     }
     ++out.outer_passes;
-    const SE2 solved = solve(source, x, params, prior, out.iterations);
-    const double cost = evaluate_total(source, solved, params, prior, h, g);
+    SE2 solved = x;
+    const double cost = solve(solved, params, prior, out.iterations);
     // Pass 0 uses the doubled radius, so its cost is not comparable with later passes.
     if (pass >= 2 && cost > previous_cost) {
       x = previous;  // re-association made it worse: revert
@@ -283,14 +272,16 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   out.pose = x;
   out.correspondences = n;
   if (n < params.min_correspondences) return out;
-  out.cost = evaluate_any(source, x, params, h, g);
+  Eigen::Matrix3d h;
+  Eigen::Vector3d g;
+  out.cost = evaluate(x, params, h, g);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h, Eigen::EigenvaluesOnly);
   out.min_information_eigenvalue = eig.eigenvalues()(0);  // the data's own: degeneracy
   if (prior != nullptr && params.lock_information > 0.0) {
     out.locked_directions = lock_degenerate(h, params.lock_information, *prior, x);
     if (out.locked_directions > 0) {
       out.pose = x;
-      out.cost = evaluate_any(source, x, params, h, g);
+      out.cost = evaluate(x, params, h, g);
     }
   }
   add_prior(prior, x, params, h, g);  // the data's information at x plus the prior's

@@ -29,26 +29,34 @@ Eigen2 eigen_symmetric(const Eigen::Matrix2d& m) noexcept {
 
 bool fit_surface_point(std::span<const Point2> points, std::span<const std::uint32_t> indices,
                        const SurfaceParams& params, double weight_offset, SurfacePoint& out) noexcept {
-  std::uint32_t count = 0;
-  double wsum = 0.0;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  if (indices.size() < params.min_points || indices.empty()) return false;
+  // One pass of weighted moments, taken about the first point so that the covariance
+  // (second moment minus squared mean) does not lose digits far from the sensor.
+  const double ox = points[indices[0]].x;
+  const double oy = points[indices[0]].y;
+  double w0 = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0, st = 0.0;
   for (const std::uint32_t i : indices) {
     const Point2& p = points[i];
     const double w = weight_offset < 0.0 ? 1.0 : std::max(static_cast<double>(p.intensity) - weight_offset, 0.0);
-    ++count;
-    wsum += w;
-    sum += w * Eigen::Vector2d(p.x, p.y);
+    const double dx = p.x - ox;
+    const double dy = p.y - oy;
+    w0 += w;
+    sx += w * dx;
+    sy += w * dy;
+    sxx += w * dx * dx;
+    sxy += w * dx * dy;
+    syy += w * dy * dy;
+    st += w * static_cast<double>(p.time_offset_s);
   }
-  if (count < params.min_points || !(wsum > 0.0)) return false;
-  const Eigen::Vector2d mean = sum / wsum;
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const std::uint32_t i : indices) {
-    const Point2& p = points[i];
-    const double w = weight_offset < 0.0 ? 1.0 : std::max(static_cast<double>(p.intensity) - weight_offset, 0.0);
-    const Eigen::Vector2d d = Eigen::Vector2d(p.x, p.y) - mean;
-    cov += w * (d * d.transpose());
-  }
-  cov /= wsum;
+  if (!(w0 > 0.0)) return false;
+  const double mx = sx / w0;
+  const double my = sy / w0;
+  Eigen::Matrix2d cov;
+  cov(0, 0) = sxx / w0 - mx * mx;
+  cov(0, 1) = sxy / w0 - mx * my;
+  cov(1, 1) = syy / w0 - my * my;
+  cov(1, 0) = cov(0, 1);
+  const Eigen::Vector2d mean(ox + mx, oy + my);
   const Eigen2 e = eigen_symmetric(cov);
   if (!(e.lambda_min > 0.0) || !(e.lambda_max > 0.0)) return false;
   const double condition = e.lambda_max / e.lambda_min;
@@ -57,7 +65,8 @@ bool fit_surface_point(std::span<const Point2> points, std::span<const std::uint
   out.normal = e.v_min.dot(-mean) >= 0.0 ? e.v_min : Eigen::Vector2d(-e.v_min);
   out.covariance = cov;
   out.planarity = std::log1p(0.5 * condition);
-  out.count = count;
+  out.count = static_cast<std::uint32_t>(indices.size());
+  out.time_offset_s = st / w0;
   return true;
 }
 
@@ -73,10 +82,12 @@ std::uint32_t SurfacePointExtractor::run(std::span<const Point2> points, const S
   const auto n = static_cast<std::uint32_t>(std::min(points.size(), neighbours_.size()));
   search_grid_.clear(r);
   for (std::uint32_t i = 0; i < n; ++i) search_grid_.insert(i, {points[i].x, points[i].y});
+  search_grid_.build();
   const bool same_grid = leaf == r;
   if (!same_grid) {
     leaf_grid_.clear(leaf);
     for (std::uint32_t i = 0; i < n; ++i) leaf_grid_.insert(i, {points[i].x, points[i].y});
+    leaf_grid_.build();
   }
   const SpatialGrid& leaves = same_grid ? search_grid_ : leaf_grid_;
   const double weight_offset = params.intensity_weighting ? std::max(z_min, 0.0) : -1.0;
@@ -86,12 +97,9 @@ std::uint32_t SurfacePointExtractor::run(std::span<const Point2> points, const S
   for (std::uint32_t c = 0; c < leaves.occupied_cells() && produced < out.size(); ++c) {
     // Centre of the search: centroid of the cell's points.
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-    std::uint32_t in_cell = 0;
-    for (std::uint32_t i = leaves.occupied_head(c); i != SpatialGrid::kNone; i = leaves.next(i)) {
-      centre += Eigen::Vector2d(points[i].x, points[i].y);
-      ++in_cell;
-    }
-    centre /= static_cast<double>(in_cell);
+    const auto in_cell = leaves.cell_points(c);
+    for (const std::uint32_t i : in_cell) centre += Eigen::Vector2d(points[i].x, points[i].y);
+    centre /= static_cast<double>(in_cell.size());
     std::uint32_t m = 0;
     search_grid_.for_each_near(centre, r, [&](std::uint32_t i) {
       const double dx = points[i].x - centre.x();

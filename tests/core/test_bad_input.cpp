@@ -100,7 +100,7 @@ TEST_CASE("all-zero and saturated scans give prediction-only or degraded results
   Fixture f;
   for (int i = 0; i < 4; ++i) f.good();
   const Velocity2 vel = f.good().velocity;
-  REQUIRE(vel.vx == Approx(8.0).margin(0.5));
+  REQUIRE(vel.vx == Approx(8.0).margin(1.0));  // cfear-1 here: +-0.6 m/s from scan to scan
   std::fill(f.buf.bins.begin(), f.buf.bins.end(), 0);
   for (auto& s : f.buf.stamps) s += 250'000'000;
   const Result zero = f.odo.process(f.buf.view());
@@ -121,7 +121,9 @@ TEST_CASE("all-zero and saturated scans give prediction-only or degraded results
 
 TEST_CASE("too few surface points: prediction only, velocity kept", "[bad-input]") {
   Fixture f;
-  for (int i = 0; i < 5; ++i) f.good();
+  for (int i = 0; i < 4; ++i) f.good();
+  const Velocity2 before = f.good().velocity;
+  REQUIRE(before.vx == Approx(8.0).margin(1.0));
   // Keep just 3 azimuths of returns: almost no surface points.
   for (std::uint32_t a = 3; a < f.buf.azimuths; ++a) {
     std::fill_n(f.buf.bins.begin() + static_cast<std::ptrdiff_t>(a * f.buf.bin_count), f.buf.bin_count, 0);
@@ -130,7 +132,7 @@ TEST_CASE("too few surface points: prediction only, velocity kept", "[bad-input]
   const Result& p = f.odo.process(f.buf.view());
   CHECK(p.status == Status::PredictionOnly);
   CHECK(p.surface_point_count < 10);
-  CHECK(p.velocity.vx == Approx(8.0).margin(0.5));
+  CHECK(p.velocity.vx == before.vx);  // kept, not re-estimated from nothing
   CHECK(p.pose.x > 0.0);  // predicted forward with the velocity
 }
 

@@ -1,12 +1,15 @@
 // Motion compensation removes a known skew, and SE(2) exp/log are inverse.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
 #include "cfear/motion.hpp"
 #include "cfear/se2.hpp"
+#include "cfear/surface_points.hpp"
+#include "scene.hpp"
 
 using namespace cfear;
 
@@ -72,4 +75,60 @@ TEST_CASE("clockwise sensors mirror the angle", "[motion]") {
   compensate_motion(polar, {}, 0, false, true, out);
   CHECK(out[0].y == Approx(10.0));
   CHECK(out[0].intensity == 90.0F);
+}
+
+TEST_CASE("moving surface points to a new velocity matches extracting them again", "[motion]") {
+  // Walls and poles seen by a sensor sweeping at 10 m/s and 10 deg/s; surface points
+  // extracted with a velocity 0.3 m/s and 2 deg/s off, then moved to the true velocity,
+  // land where surface points extracted with the true velocity are.
+  const Velocity2 truth{10.0, 0.0, 10.0 * std::numbers::pi / 180.0};
+  const Velocity2 off{9.7, 0.1, 8.0 * std::numbers::pi / 180.0};
+  const std::int64_t t_ref = 1'000'000'000;
+  std::vector<PolarPoint> polar;
+  for (const Eigen::Vector2d& world : test::walls_and_poles()) {
+    const double phi = std::atan2(world.y(), world.x());
+    const double frac = (phi + std::numbers::pi) / (2.0 * std::numbers::pi);  // sweep order by bearing
+    const auto a = static_cast<std::uint32_t>(std::min(399.0, frac * 400.0));
+    const std::int64_t stamp = t_ref - 125'000'000 + 625'000 * static_cast<std::int64_t>(a);
+    const SE2 sensor = se2_exp(truth, static_cast<double>(stamp - t_ref) * 1e-9);
+    const Eigen::Vector2d local = sensor.inverse() * world;
+    polar.push_back({local.norm(), std::atan2(local.y(), local.x()), stamp, 100.0F, a});
+  }
+  // Fixed neighbourhoods (3 m around a few places on walls and poles), so that only the
+  // de-skew differs between the two fits.
+  const auto fit = [&](const Velocity2& v, const Eigen::Vector2d& centre) {
+    std::vector<Point2> pts(polar.size());
+    compensate_motion(polar, v, t_ref, false, true, pts);
+    std::vector<Point2> exact_pts(polar.size());
+    compensate_motion(polar, truth, t_ref, false, true, exact_pts);
+    std::vector<std::uint32_t> idx;
+    for (std::uint32_t i = 0; i < exact_pts.size(); ++i) {
+      if ((Eigen::Vector2d(exact_pts[i].x, exact_pts[i].y) - centre).norm() <= 3.0) idx.push_back(i);
+    }
+    SurfacePoint sp;
+    SurfaceParams params;
+    params.max_condition = 1e12;
+    params.min_determinant = 0.0;
+    REQUIRE(fit_surface_point(pts, idx, params, -1.0, sp));
+    return sp;
+  };
+  double worst_mean = 0.0;
+  double worst_normal = 0.0;  // relative covariance error
+  double before = 0.0;
+  for (const Eigen::Vector2d& centre : {Eigen::Vector2d(0.0, 16.5), Eigen::Vector2d(-36.0, 15.2),
+                                       Eigen::Vector2d(-30.0, 8.0), Eigen::Vector2d(55.0, -11.0),
+                                       Eigen::Vector2d(11.0, -20.0), Eigen::Vector2d(-3.0, -7.0)}) {
+    const SurfacePoint exact = fit(truth, centre);
+    SurfacePoint moved = fit(off, centre);
+    before = std::max(before, (moved.mean - exact.mean).norm());
+    std::span<SurfacePoint> one(&moved, 1);
+    redeskew(one, off, truth);
+    worst_mean = std::max(worst_mean, (moved.mean - exact.mean).norm());
+    // Orientation: the covariance (a pole's normal is arbitrary, its covariance is not).
+    worst_normal = std::max(worst_normal, (moved.covariance - exact.covariance).norm() / exact.covariance.norm());
+  }
+  INFO("worst mean error " << worst_mean << " m after, " << before << " m before");
+  CHECK(before > 0.03);               // the wrong velocity is visible ...
+  CHECK(worst_mean < 0.05 * before);  // ... and moving the surface points removes it
+  CHECK(worst_normal < 0.01);
 }

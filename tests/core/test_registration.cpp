@@ -255,35 +255,61 @@ TEST_CASE("similarity weights and robust loss policies", "[registration]") {
   CHECK(robust_cost(Loss::None, 0.1, 2.0) == Approx(2.0));
 }
 
-TEST_CASE("analytic Jacobians match finite differences", "[registration]") {
+TEST_CASE("one residual serves every cost: e^2, gradient and Hessian match their definitions", "[registration]") {
   const Eigen::Vector2d p(7.0, -3.0);
-  const Eigen::Vector2d mean(6.0, 2.0);
-  const Eigen::Vector2d normal = Eigen::Vector2d(0.6, -0.8);
-  Eigen::Matrix2d w;
-  w << 2.0, 0.3, 0.0, 1.5;
-  const TargetView t{mean, normal, w};
-  const auto residual = [&](const Eigen::Vector3d& x, auto policy) {
-    typename decltype(policy)::Residual r;
-    typename decltype(policy)::Jacobian j;
-    const SE2 pose{x(0), x(1), x(2)};
-    Eigen::Matrix2d d;
-    const Eigen::Matrix2d rot = pose.R();
-    d << rot(0, 1), -rot(0, 0), rot(0, 0), rot(0, 1);
-    decltype(policy)::eval(pose * p, d * p, t, r, j);
-    return std::make_pair(r, j);
-  };
+  SurfacePoint t;
+  t.mean = Eigen::Vector2d(6.0, 2.0);
+  t.normal = Eigen::Vector2d(0.6, -0.8);
+  t.covariance << 0.5, 0.1, 0.1, 0.3;  // lambda_max / lambda_min = 2.1: a blob
+  const double reg = 0.1;
+  const auto d_of = [&](const Eigen::Vector3d& x) { return Eigen::Vector2d(rotation(x(2)) * p + x.head<2>() - t.mean); };
   const Eigen::Vector3d x0(0.3, -0.2, 0.4);
-  const auto check = [&](auto policy) {
-    const auto [r0, j0] = residual(x0, policy);
+  const Eigen::Vector2d d0 = d_of(x0);
+  for (const Cost cost : {Cost::P2L, Cost::P2P, Cost::P2D, Cost::Hybrid}) {
+    INFO("cost " << static_cast<int>(cost));
+    const Eigen::Matrix2d omega = target_information(cost, t, reg, 10.0);
+    CHECK((omega - omega.transpose()).norm() < 1e-12);
+    const auto pieces = [&](const Eigen::Vector3d& x) {
+      return point_to_target(std::cos(x(2)), std::sin(x(2)), x(0), x(1), p.x(), p.y(), t.mean.x(), t.mean.y(),
+                             omega(0, 0), omega(0, 1), omega(1, 1));
+    };
+    const TermPieces q = pieces(x0);
+    // e^2 is the cost's own distance.
+    switch (cost) {
+      case Cost::P2L:
+        CHECK(q.e2 == Approx(std::pow(t.normal.dot(d0), 2)));
+        break;
+      case Cost::P2P:
+        CHECK(q.e2 == Approx(d0.squaredNorm()));
+        break;
+      case Cost::P2D:
+        CHECK(q.e2 == Approx(d0.dot((reg * Eigen::Matrix2d::Identity() + t.covariance).inverse() * d0)));
+        break;
+      case Cost::Hybrid:  // a blob: P2D
+        CHECK(q.e2 == Approx(d0.dot((reg * Eigen::Matrix2d::Identity() + t.covariance).inverse() * d0)));
+        break;
+    }
+    // g = d(e^2 / 2)/dx and H = J^T Omega J with J = dd/dx, by finite differences.
+    Eigen::Matrix<double, 2, 3> j;
     for (int k = 0; k < 3; ++k) {
       Eigen::Vector3d dx = Eigen::Vector3d::Zero();
       dx(k) = 1e-6;
-      const auto [r1, j1] = residual(x0 + dx, policy);
-      const auto numeric = ((r1 - r0) / 1e-6).eval();
-      CHECK((numeric - j0.col(k)).norm() < 1e-5);
+      const double ge = (pieces(x0 + dx).e2 - pieces(x0 - dx).e2) / (4e-6);
+      const double g_analytic = k == 0 ? q.g0 : (k == 1 ? q.g1 : q.g2);
+      CHECK(g_analytic == Approx(ge).epsilon(1e-6));
+      j.col(k) = (d_of(x0 + dx) - d_of(x0 - dx)) / 2e-6;
     }
-  };
-  check(PointToLine{});
-  check(PointToPoint{});
-  check(PointToDistribution{});
+    const Eigen::Matrix3d h = j.transpose() * omega * j;
+    CHECK(q.h00 == Approx(h(0, 0)).margin(1e-6));
+    CHECK(q.h01 == Approx(h(0, 1)).margin(1e-6));
+    CHECK(q.h02 == Approx(h(0, 2)).margin(1e-6));
+    CHECK(q.h11 == Approx(h(1, 1)).margin(1e-6));
+    CHECK(q.h12 == Approx(h(1, 2)).margin(1e-6));
+    CHECK(q.h22 == Approx(h(2, 2)).margin(1e-6));
+  }
+  // A line-like target under the hybrid cost measures only its normal distance.
+  t.covariance << 2.0, 0.0, 0.0, 0.01;
+  const Eigen::Matrix2d line = target_information(Cost::Hybrid, t, reg, 10.0);
+  CHECK(line(0, 0) == Approx(0.0).margin(1e-12));
+  CHECK(line(1, 1) == Approx(1.0 / (reg + 0.01)));
 }

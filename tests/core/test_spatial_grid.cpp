@@ -19,6 +19,10 @@ TEST_CASE("grid radius queries match brute force, across rebuilds", "[grid]") {
     const double cell = 2.0 + round;
     grid.clear(cell);
     for (std::uint32_t i = 0; i < pts.size(); ++i) REQUIRE(grid.insert(i, pts[i]));
+    grid.build();
+    std::size_t listed = 0;  // every point is in exactly one occupied cell
+    for (std::uint32_t c = 0; c < grid.occupied_cells(); ++c) listed += grid.cell_points(c).size();
+    CHECK(listed == pts.size());
     for (int q = 0; q < 50; ++q) {
       const Eigen::Vector2d c(rng.uniform(-55, 55), rng.uniform(-55, 55));
       const double r = cell * (q % 2 == 0 ? 1.0 : 2.0);
@@ -53,4 +57,13 @@ TEST_CASE("grid refuses indices and cells beyond its capacity", "[grid]") {
   int visited = 0;
   grid.for_each_near({0.5, 0.5}, 1.0, [&](std::uint32_t) { ++visited; });
   CHECK(visited == 0);
+  // Inserted but not built yet: queries see nothing (no stale cell ranges).
+  REQUIRE(grid.insert(0, {0.5, 0.5}));
+  grid.for_each_near({0.5, 0.5}, 1.0, [&](std::uint32_t) { ++visited; });
+  CHECK(visited == 0);
+  CHECK(grid.cell_points(0).empty());
+  grid.build();
+  grid.for_each_near({0.5, 0.5}, 1.0, [&](std::uint32_t) { ++visited; });
+  CHECK(visited == 1);
+  CHECK(grid.cell_points(0).size() == 1);
 }

@@ -44,7 +44,15 @@ class KStrongestFilter {
   std::uint32_t run_typed(const PolarScanView& scan, const Bin* bins, const FilterParams& params,
                           std::span<PolarPoint> out) noexcept;
 
-  std::vector<std::uint64_t> candidates_;  // (intensity << 32 | ~bin) of one azimuth
+  // The intensity `cut` of the k-th strongest of the n candidates, and how many bins of that
+  // intensity the k strongest hold.
+  template <typename Bin>
+  void select_cut(const Bin* row, const std::uint32_t* cand, std::uint32_t n, std::uint32_t k, Bin& cut,
+                  std::uint32_t& at_cut) noexcept;
+
+  std::vector<std::uint32_t> candidates_;  // bins >= z_min of one azimuth, ascending
+  std::vector<std::uint16_t> values_;      // their intensities (16-bit selection)
+  std::vector<std::uint32_t> histogram_;   // per 8-bit intensity (8-bit selection), kept zero
   bool truncated_ = false;
 };
 

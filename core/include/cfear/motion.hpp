@@ -15,6 +15,7 @@ struct Point2 {
   double x = 0.0;
   double y = 0.0;
   float intensity = 0.0F;
+  float time_offset_s = 0.0F;  // measurement time minus the scan's reference time
 };
 
 // Converts polar points to Cartesian points in the sensor frame at `reference_ns`.
@@ -23,5 +24,14 @@ struct Point2 {
 void compensate_motion(std::span<const PolarPoint> in, const Velocity2& velocity,
                        std::int64_t reference_ns, bool clockwise, bool compensate,
                        std::span<Point2> out) noexcept;
+
+struct SurfacePoint;
+
+// Surface points extracted from points de-skewed with `from`, moved as if de-skewed with `to`:
+// each by exp(to * tau) exp(from * tau)^-1 at its own time offset tau. The neighbourhoods stay
+// as they were; within one they differ in time by milliseconds, so to first order only the
+// mean and the orientation move. Costs O(points), where extracting them again costs a grid
+// build and every neighbourhood.
+void redeskew(std::span<SurfacePoint> points, const Velocity2& from, const Velocity2& to) noexcept;
 
 }  // namespace cfear

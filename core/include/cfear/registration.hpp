@@ -65,24 +65,38 @@ class Registration {
   }
 
  private:
-  template <typename CostPolicy>
-  double evaluate(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
-                  Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
-  double evaluate_any(std::span<const SurfacePoint> source, const SE2& pose,
-                      const RegistrationParams& params, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  // One correspondence as the solver reads it: contiguous, no indirection.
+  struct Term {
+    double px, py;          // source mean, scan frame
+    double tx, ty;          // target mean, odometry frame
+    double o00, o01, o11;   // target information Omega (symmetric)
+    double weight;          // similarity weight (robust weights are applied on top)
+  };
+  // What association and the residuals need of a target, packed per keyframe point.
+  struct Target {
+    Eigen::Vector2d mean;
+    Eigen::Vector2d normal;
+    double o00, o01, o11;
+    double planarity;
+    double count;
+    std::uint32_t slot;
+  };
+
+  // Cost (sum of weighted robust costs) at `pose`, with the normal equations H and g.
+  double evaluate(const SE2& pose, const RegistrationParams& params, Eigen::Matrix3d& h,
+                  Eigen::Vector3d& g) const noexcept;
+  template <typename Kernel>
+  double accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
   // Data cost plus the prior's (when `prior` is given), with its H and g.
-  double evaluate_total(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
-                        const SE2* prior, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  double evaluate_total(const SE2& pose, const RegistrationParams& params, const SE2* prior, Eigen::Matrix3d& h,
+                        Eigen::Vector3d& g) const noexcept;
   // Moves `x` back to `prior` along every direction whose data information (in x, y and
   // lever-arm-scaled yaw) is below `min_information`; returns how many directions that was.
   static std::uint32_t lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
                                        const SE2& prior, SE2& x) noexcept;
-  // One least-squares solve with fixed correspondences, from `pose`.
-  SE2 solve(std::span<const SurfacePoint> source, const SE2& pose, const RegistrationParams& params,
-            const SE2* prior, std::uint32_t& iterations) const noexcept;
-
-  // P2D / Hybrid: W with W^T W the information of a residual against target `t`.
-  static Eigen::Matrix2d whitening(const SurfacePoint& t, const RegistrationParams& params) noexcept;
+  // One least-squares solve with the current correspondences: moves `x` to the solution and
+  // returns the total cost there.
+  double solve(SE2& x, const RegistrationParams& params, const SE2* prior, std::uint32_t& iterations) const noexcept;
 
   const KeyframeWindow* keyframes_ = nullptr;
   std::uint64_t target_version_ = ~0ULL;
@@ -91,10 +105,10 @@ class Registration {
   double target_line_condition_ = -1.0;
   double grid_cell_ = 0.0;
   SpatialGrid grid_;
-  std::vector<Eigen::Matrix2d> whitening_;  // per target point, P2D only
+  std::vector<Target> targets_;   // per keyframe point (index as in KeyframeWindow::all_points())
   std::vector<Correspondence> correspondences_;
+  std::vector<Term> terms_;       // the same correspondences, as the solver reads them
   std::uint32_t correspondence_count_ = 0;
-  std::uint32_t slot_capacity_ = 0;
 };
 
 }  // namespace cfear

@@ -1,85 +1,121 @@
 #pragma once
 // The interchangeable pieces of the registration, each a small policy:
-//  - costs:  residual and analytic Jacobian w.r.t. (x, y, yaw) of one correspondence;
-//  - losses: robust cost rho(e) and its IRLS weight rho'(e)/e on the residual norm e;
+//  - costs: every cost is a Mahalanobis distance between the mapped source mean
+//    q = R(yaw) p + t and the target mean, e^2 = (q - mu)^T Omega (q - mu). The cost only
+//    decides the target's information Omega: P2L n n^T, P2P I, P2D (reg I + Sigma)^-1 (the
+//    hybrid: n n^T / (reg + lambda_min) for line-like targets). One residual loop serves all.
+//  - losses: robust cost rho(e) and its IRLS weight rho'(e)/e, evaluated on e^2;
 //  - weights: CFEAR's similarity weight of a correspondence (or 1).
-// A source surface point with mean p (scan frame) maps to q = R(yaw) p + t in the odometry
-// frame; dq/dyaw = R'(yaw) p.
 #include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
 
 #include "cfear/config.hpp"
+#include "cfear/surface_points.hpp"
 
 namespace cfear {
 
-// What a cost needs from a target surface point (already in the odometry frame).
-struct TargetView {
-  const Eigen::Vector2d& mean;
-  const Eigen::Vector2d& normal;
-  const Eigen::Matrix2d& whitening;  // P2D: W with W^T W = (reg I + Sigma_t)^-1
-};
-
-struct PointToLine {
-  static constexpr int kDim = 1;
-  using Residual = Eigen::Matrix<double, 1, 1>;
-  using Jacobian = Eigen::Matrix<double, 1, 3>;
-  static void eval(const Eigen::Vector2d& q, const Eigen::Vector2d& dq_dyaw, const TargetView& t,
-                   Residual& r, Jacobian& j) noexcept {
-    r(0) = t.normal.dot(q - t.mean);
-    j << t.normal.x(), t.normal.y(), t.normal.dot(dq_dyaw);
+// Omega of a target surface point (already in the odometry frame) for `cost`.
+inline Eigen::Matrix2d target_information(Cost cost, const SurfacePoint& t, double regularization,
+                                          double line_condition) noexcept {
+  switch (cost) {
+    case Cost::P2L:
+      return t.normal * t.normal.transpose();
+    case Cost::P2P:
+      return Eigen::Matrix2d::Identity();
+    case Cost::Hybrid: {
+      const Eigen2 e = eigen_symmetric(t.covariance);
+      if (e.lambda_max > line_condition * std::max(e.lambda_min, 1e-12)) {
+        // A line: only the distance along the normal is measured.
+        return e.v_min * e.v_min.transpose() / (regularization + std::max(e.lambda_min, 0.0));
+      }
+      [[fallthrough]];
+    }
+    case Cost::P2D: {
+      const Eigen::Matrix2d c = regularization * Eigen::Matrix2d::Identity() + t.covariance;
+      const double det = c(0, 0) * c(1, 1) - c(0, 1) * c(1, 0);
+      if (!(det > 0.0) || !std::isfinite(det)) return Eigen::Matrix2d::Identity();
+      Eigen::Matrix2d inv;
+      inv << c(1, 1), -0.5 * (c(0, 1) + c(1, 0)), -0.5 * (c(0, 1) + c(1, 0)), c(0, 0);
+      return inv / det;
+    }
   }
+  return Eigen::Matrix2d::Identity();
+}
+
+// One correspondence at pose (yaw given as cos/sin, translation tx, ty): source mean p in the
+// scan frame, target mean mu and information Omega (o00, o01, o11) in the odometry frame.
+// d = R p + t - mu, e^2 = d^T Omega d; the Gauss-Newton pieces with J = [I | dR/dyaw p]:
+// g = J^T Omega d, H = J^T Omega J (upper triangle h00 h01 h02 h11 h12 h22).
+struct TermPieces {
+  double e2;
+  double g0, g1, g2;
+  double h00, h01, h02, h11, h12, h22;
+};
+inline TermPieces point_to_target(double c, double s, double tx, double ty, double px, double py, double mux,
+                                  double muy, double o00, double o01, double o11) noexcept {
+  const double dx = c * px - s * py + tx - mux;
+  const double dy = s * px + c * py + ty - muy;
+  const double mx = -s * px - c * py;
+  const double my = c * px - s * py;
+  const double ux = o00 * dx + o01 * dy;  // Omega d
+  const double uy = o01 * dx + o11 * dy;
+  const double vx = o00 * mx + o01 * my;  // Omega m
+  const double vy = o01 * mx + o11 * my;
+  return {dx * ux + dy * uy, ux, uy, mx * ux + my * uy, o00, o01, vx, o11, vy, mx * vx + my * vy};
+}
+
+// Robust losses: rho(e) with rho(e) ~ e^2 / 2 near zero, and the IRLS weight rho'(e) / e,
+// both from e^2 (no square root on the common path).
+struct QuadraticLoss {
+  explicit QuadraticLoss(double /*scale*/) noexcept {}
+  double weight(double /*e2*/) const noexcept { return 1.0; }
+  double cost(double e2) const noexcept { return 0.5 * e2; }
 };
 
-struct PointToPoint {
-  static constexpr int kDim = 2;
-  using Residual = Eigen::Vector2d;
-  using Jacobian = Eigen::Matrix<double, 2, 3>;
-  static void eval(const Eigen::Vector2d& q, const Eigen::Vector2d& dq_dyaw, const TargetView& t,
-                   Residual& r, Jacobian& j) noexcept {
-    r = q - t.mean;
-    j << 1.0, 0.0, dq_dyaw.x(), 0.0, 1.0, dq_dyaw.y();
-  }
+struct HuberLoss {
+  explicit HuberLoss(double delta) noexcept : delta_(delta), delta2_(delta * delta) {}
+  double weight(double e2) const noexcept { return e2 <= delta2_ ? 1.0 : delta_ / std::sqrt(e2); }
+  double cost(double e2) const noexcept { return e2 <= delta2_ ? 0.5 * e2 : delta_ * (std::sqrt(e2) - 0.5 * delta_); }
+
+ private:
+  double delta_;
+  double delta2_;
 };
 
-struct PointToDistribution {
-  static constexpr int kDim = 2;
-  using Residual = Eigen::Vector2d;
-  using Jacobian = Eigen::Matrix<double, 2, 3>;
-  static void eval(const Eigen::Vector2d& q, const Eigen::Vector2d& dq_dyaw, const TargetView& t,
-                   Residual& r, Jacobian& j) noexcept {
-    r = t.whitening * (q - t.mean);
-    Eigen::Matrix<double, 2, 3> raw;
-    raw << 1.0, 0.0, dq_dyaw.x(), 0.0, 1.0, dq_dyaw.y();
-    j = t.whitening * raw;
-  }
+struct CauchyLoss {
+  explicit CauchyLoss(double c) noexcept : half_c2_(0.5 * c * c), inv_c2_(1.0 / (c * c)) {}
+  double weight(double e2) const noexcept { return 1.0 / (1.0 + e2 * inv_c2_); }
+  double cost(double e2) const noexcept { return half_c2_ * std::log1p(e2 * inv_c2_); }
+
+ private:
+  double half_c2_;
+  double inv_c2_;
 };
 
-// rho(e) with rho(e) ~ e^2 / 2 near zero.
+// The same by name, on the residual norm e (tests and callers outside the solver loop).
 inline double robust_cost(Loss loss, double scale, double e) noexcept {
   switch (loss) {
     case Loss::Huber:
-      return e <= scale ? 0.5 * e * e : scale * (e - 0.5 * scale);
+      return HuberLoss(scale).cost(e * e);
     case Loss::Cauchy:
-      return 0.5 * scale * scale * std::log1p((e * e) / (scale * scale));
+      return CauchyLoss(scale).cost(e * e);
     case Loss::None:
       break;
   }
-  return 0.5 * e * e;
+  return QuadraticLoss(scale).cost(e * e);
 }
-
-// IRLS weight rho'(e) / e.
 inline double robust_weight(Loss loss, double scale, double e) noexcept {
   switch (loss) {
     case Loss::Huber:
-      return e <= scale ? 1.0 : scale / e;
+      return HuberLoss(scale).weight(e * e);
     case Loss::Cauchy:
-      return 1.0 / (1.0 + (e * e) / (scale * scale));
+      return CauchyLoss(scale).weight(e * e);
     case Loss::None:
       break;
   }
-  return 1.0;
+  return QuadraticLoss(scale).weight(e * e);
 }
 
 // CFEAR's Sim(x, y) = 2 min(x, y) / (x + y), in [0, 1]; 1 for x == y.

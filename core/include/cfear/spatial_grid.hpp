@@ -3,11 +3,14 @@
 // indices and hash slots) is fixed at construction; clear() is O(1) (a generation counter
 // invalidates all slots), so rebuilding per scan never allocates or sweeps memory.
 //
-// Usage: clear(cell_size); insert(index, position) for every point; then visit the points
-// of the cells overlapping a query disc with for_each_near(). Callers test the exact distance.
+// Usage: clear(cell_size); insert(index, position) for every point; build(); then visit the
+// points of the cells overlapping a query disc with for_each_near(), or the points of one
+// occupied cell with cell_points(). Callers test the exact distance. build() lays every
+// cell's indices out contiguously (in insertion order), so queries read memory in order.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -18,21 +21,28 @@ class SpatialGrid {
  public:
   static constexpr std::uint32_t kNone = 0xFFFFFFFFU;
 
-  // `max_index`: indices passed to insert() are < max_index; `max_cells`: distinct cells.
+  // `max_index`: indices passed to insert() are < max_index, each inserted at most once per
+  // build; `max_cells`: distinct cells.
   SpatialGrid(std::uint32_t max_index, std::uint32_t max_cells);
 
   void clear(double cell_size) noexcept;
   // False (point ignored) when the index is out of range or the table is full.
   bool insert(std::uint32_t index, const Eigen::Vector2d& p) noexcept;
+  // Groups the inserted indices by cell; call after the last insert(). Until then queries
+  // find nothing.
+  void build() noexcept;
 
   double cell_size() const noexcept { return cell_; }
   std::uint32_t occupied_cells() const noexcept { return occupied_count_; }
-  // Head of the index list of the i-th occupied cell (insertion order of cells).
-  std::uint32_t occupied_head(std::uint32_t i) const noexcept { return head_[occupied_[i]]; }
-  std::uint32_t next(std::uint32_t index) const noexcept { return next_[index]; }
+  // Indices of the i-th occupied cell (cells in insertion order).
+  std::span<const std::uint32_t> cell_points(std::uint32_t i) const noexcept {
+    if (!built_ || i >= occupied_count_) return {};
+    return {order_.data() + start_[i], start_[i + 1] - start_[i]};
+  }
 
   template <typename Visit>  // Visit: void(std::uint32_t index)
   void for_each_near(const Eigen::Vector2d& p, double radius, Visit&& visit) const noexcept {
+    if (!built_) return;
     const std::int64_t x0 = coord(p.x() - radius);
     const std::int64_t x1 = coord(p.x() + radius);
     const std::int64_t y0 = coord(p.y() - radius);
@@ -41,16 +51,23 @@ class SpatialGrid {
       for (std::int64_t cy = y0; cy <= y1; ++cy) {
         const std::uint32_t slot = find(key(cx, cy));
         if (slot == kNone) continue;
-        for (std::uint32_t i = head_[slot]; i != kNone; i = next_[i]) visit(i);
+        const std::uint32_t c = ordinal_[slot];
+        const std::uint32_t* it = order_.data() + start_[c];
+        const std::uint32_t* end = order_.data() + start_[c + 1];
+        for (; it != end; ++it) visit(*it);
       }
     }
   }
 
  private:
   std::int64_t coord(double v) const noexcept {
-    // Clamped (NaN included) so that a wild coordinate never overflows the conversion.
+    // Clamped (NaN included) so that a wild coordinate never overflows the conversion;
+    // floor() by truncation and a correction (no libm call on baseline x86-64).
     const double s = v * inv_cell_;
-    return static_cast<std::int64_t>(s >= -1.0e9 ? (s <= 1.0e9 ? std::floor(s) : 1.0e9) : -1.0e9);
+    if (!(s >= -1.0e9)) return -1'000'000'000;
+    if (s > 1.0e9) return 1'000'000'000;
+    const auto i = static_cast<std::int64_t>(s);
+    return i - static_cast<std::int64_t>(s < static_cast<double>(i));
   }
   static std::uint64_t key(std::int64_t cx, std::int64_t cy) noexcept {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
@@ -68,11 +85,15 @@ class SpatialGrid {
   std::uint32_t mask_ = 0;
   std::uint32_t max_cells_ = 0;
   std::uint32_t occupied_count_ = 0;
+  std::uint32_t inserted_count_ = 0;
+  bool built_ = false;  // queries see nothing between clear()/insert() and build()
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint32_t> slot_generation_;
-  std::vector<std::uint32_t> head_;
-  std::vector<std::uint32_t> occupied_;  // slots in use, in insertion order
-  std::vector<std::uint32_t> next_;      // per point index: next index in the same cell
+  std::vector<std::uint32_t> ordinal_;   // per slot: its cell's number in insertion order
+  std::vector<std::uint32_t> inserted_;  // indices in insertion order
+  std::vector<std::uint32_t> cell_of_;   // per insertion: the cell's number
+  std::vector<std::uint32_t> start_;     // per cell (+1): first position in order_
+  std::vector<std::uint32_t> order_;     // indices grouped by cell
 };
 
 }  // namespace cfear

@@ -21,6 +21,7 @@ struct SurfacePoint {
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
   double planarity = 0.0;   // log(1 + condition / 2), used by the similarity weights
   std::uint32_t count = 0;  // points that contributed
+  double time_offset_s = 0.0;  // weighted mean measurement time of its points, minus the reference time
 };
 
 // Eigen-decomposition of a symmetric 2x2 matrix in closed form.
