@@ -43,6 +43,13 @@ bool SpatialGrid::insert(std::uint32_t index, const Eigen::Vector2d& p) noexcept
   if (index >= order_.size() || inserted_count_ == inserted_.size()) return false;
   built_ = false;
   const std::uint64_t k = key(coord(p.x()), coord(p.y()));
+  // Points arrive in runs (the bins of one azimuth) that mostly share a cell.
+  if (inserted_count_ > 0 && k == last_key_) {
+    inserted_[inserted_count_] = index;
+    cell_of_[inserted_count_] = last_cell_;
+    ++inserted_count_;
+    return true;
+  }
   std::uint32_t s = hash(k);
   for (;; s = (s + 1U) & mask_) {
     if (slot_generation_[s] != generation_) {
@@ -54,8 +61,10 @@ bool SpatialGrid::insert(std::uint32_t index, const Eigen::Vector2d& p) noexcept
     }
     if (keys_[s] == k) break;
   }
+  last_key_ = k;
+  last_cell_ = ordinal_[s];
   inserted_[inserted_count_] = index;
-  cell_of_[inserted_count_] = ordinal_[s];
+  cell_of_[inserted_count_] = last_cell_;
   ++inserted_count_;
   return true;
 }

@@ -2,6 +2,7 @@
 // the estimate with 30 % injected outliers.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -253,6 +254,16 @@ TEST_CASE("similarity weights and robust loss policies", "[registration]") {
   CHECK(robust_cost(Loss::Huber, 0.1, 1.0) == Approx(0.095));
   CHECK(robust_weight(Loss::Cauchy, 0.1, 0.1) == Approx(0.5));
   CHECK(robust_cost(Loss::None, 0.1, 2.0) == Approx(2.0));
+  // The Cauchy cost's inline logarithm agrees with libm's over the whole range of residuals.
+  const CauchyLoss cauchy(0.1);
+  double worst = 0.0;
+  for (double u = 1e-12; u < 1e9; u *= 1.37) {
+    const double exact = 0.005 * std::log1p(u);
+    worst = std::max(worst, std::abs(cauchy.cost(u * 0.01) - exact) / exact);
+  }
+  CHECK(worst < 1e-9);
+  CHECK(log_at_least_one(1.0) == 0.0);
+  CHECK(log_at_least_one(std::exp(1.0)) == Approx(1.0).epsilon(1e-9));
 }
 
 TEST_CASE("one residual serves every cost: e^2, gradient and Hessian match their definitions", "[registration]") {

@@ -7,7 +7,9 @@
 //  - losses: robust cost rho(e) and its IRLS weight rho'(e)/e, evaluated on e^2;
 //  - weights: CFEAR's similarity weight of a correspondence (or 1).
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Core>
 
@@ -84,10 +86,32 @@ struct HuberLoss {
   double delta2_;
 };
 
+// ln(x) for finite x >= 1, inline (a libm call inside the residual loop would spill every
+// accumulator around it): x = 2^e m with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
+// s = (m - 1) / (m + 1), |s| <= 0.172, by its series to s^11: relative error < 1e-9.
+inline double log_at_least_one(double x) noexcept {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  auto e = static_cast<std::int64_t>((bits >> 52) & 0x7FF) - 1023;
+  double m = std::bit_cast<double>((bits & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);  // [1, 2)
+  if (m > 1.4142135623730951) {
+    m *= 0.5;
+    ++e;
+  }
+  const double s = (m - 1.0) / (m + 1.0);
+  const double s2 = s * s;
+  const double series =
+      1.0 + s2 * (1.0 / 3.0 + s2 * (1.0 / 5.0 + s2 * (1.0 / 7.0 + s2 * (1.0 / 9.0 + s2 * (1.0 / 11.0)))));
+  return static_cast<double>(e) * 0.6931471805599453 + 2.0 * s * series;
+}
+
 struct CauchyLoss {
   explicit CauchyLoss(double c) noexcept : half_c2_(0.5 * c * c), inv_c2_(1.0 / (c * c)) {}
   double weight(double e2) const noexcept { return 1.0 / (1.0 + e2 * inv_c2_); }
-  double cost(double e2) const noexcept { return half_c2_ * std::log1p(e2 * inv_c2_); }
+  double cost(double e2) const noexcept {
+    const double u = e2 * inv_c2_;
+    // Near zero 1 + u rounds away the digits of u; there ln(1 + u) = u - u^2/2 + u^3/3 to 1e-12.
+    return half_c2_ * (u < 1e-4 ? u * (1.0 - u * (0.5 - u / 3.0)) : log_at_least_one(1.0 + u));
+  }
 
  private:
   double half_c2_;

@@ -87,6 +87,8 @@ class SpatialGrid {
   std::uint32_t occupied_count_ = 0;
   std::uint32_t inserted_count_ = 0;
   bool built_ = false;  // queries see nothing between clear()/insert() and build()
+  std::uint64_t last_key_ = 0;   // cell of the previous insert() (valid while inserted_count_ > 0)
+  std::uint32_t last_cell_ = 0;
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint32_t> slot_generation_;
   std::vector<std::uint32_t> ordinal_;   // per slot: its cell's number in insertion order
