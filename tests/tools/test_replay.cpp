@@ -84,6 +84,27 @@ TEST_CASE("replay follows a simulated Oxford drive and writes poses and a per-sc
   CHECK_THAT(csv[1], Contains(",Initialising,") || Contains(",initialising,"));
 }
 
+TEST_CASE("replay --first-scan starts mid-sequence, and says so when the sequence is shorter") {
+  test::TempDir tmp;
+  const test::SyntheticDrive drive;
+  test::write_synthetic_oxford(tmp / "seq", drive);
+  cli::ReplayOptions options;
+  options.source.path = tmp / "seq";
+  options.out_dir = tmp / "out";
+  options.progress = false;
+  options.first_scan = 3;
+  std::ostringstream log;
+  const auto summary = cli::run_replay(options, log);
+  CHECK(summary.scans == drive.scans - 3);
+  CHECK(summary.initialising == 1);  // the estimator starts at the fourth scan
+  const auto tum = eval::read_trajectory(tmp / "out" / cli::kTumPoses, eval::PoseFormat::Tum);
+  const auto gt = eval::read_trajectory(tmp / "seq" / "gt_tum.txt");
+  REQUIRE(tum.size() == drive.scans - 3);
+  CHECK(tum.stamp_ns.front() == gt.stamp_ns[3]);
+  options.first_scan = drive.scans + 1;
+  CHECK_THROWS_WITH(cli::run_replay(options, log), Contains("--first-scan") && Contains("only"));
+}
+
 TEST_CASE("replay's rotation direction reaches the estimator: the wrong one mirrors the drive") {
   test::TempDir tmp;
   test::write_synthetic_oxford(tmp / "seq", {});

@@ -91,6 +91,11 @@ ReplaySummary run_replay(const ReplayOptions& options, std::ostream& log) {
   const bool capture = options.source.kind == DatasetKind::Capture;
   assembly::ResetRule resets(static_cast<std::int64_t>(options.reset_gap_ms) * 1'000'000);
   const auto start = std::chrono::steady_clock::now();
+  // --first-scan: start mid-sequence, e.g. to see the estimator start at speed.
+  for (std::size_t skipped = 0; skipped < options.first_scan; ++skipped) {
+    if (!source->next(scan)) throw ReplayError("--first-scan " + std::to_string(options.first_scan) +
+                                               ": the sequence has only " + std::to_string(skipped) + " scans");
+  }
   for (std::size_t index = 0; options.max_scans == 0 || index < options.max_scans; ++index) {
     const auto read_start = std::chrono::steady_clock::now();
     bool more = false;

@@ -43,6 +43,7 @@ struct ReplayOptions {
   std::optional<std::string> sensor_preset;        // "cts350x" / "cir204"; unset: by dataset
   std::optional<bool> clockwise;                   // unset: the dataset's own direction
   std::vector<std::string> sets;                   // "key=value", applied last, in order
+  std::size_t first_scan = 0;                      // scans of the source skipped before the first processed
   std::size_t max_scans = 0;                       // 0 = all
   bool skip_bad_scans = false;                     // unreadable scan: count as dropped, go on
   bool progress = true;

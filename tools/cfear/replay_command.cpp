@@ -109,6 +109,8 @@ void add_replay_command(CLI::App& app) {
                   "--capture: a gap between scans over this resets the estimator (cfeard assembly.reset_gap_ms)")
       ->capture_default_str()
       ->check(CLI::Range(10, 600000));
+  cmd->add_option("--first-scan", options->first_scan,
+                  "Skip this many scans of the sequence first (start mid-drive, e.g. at speed)");
   cmd->add_option("--max-scans", options->max_scans, "Stop after this many scans (0 = all)");
   cmd->add_flag("--skip-bad", options->skip_bad_scans,
                 "Count an unreadable scan as dropped and go on (default: stop with an error)");
