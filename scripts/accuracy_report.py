@@ -34,7 +34,7 @@ def load(out):
     try:
         s = json.load(open(os.path.join(out, "eval.json")))["sequences"][0]
         res.update(rpe=s["rpe"]["mean_translation_m"], rpe_deg=s["rpe"]["mean_rotation_deg"], length=s["length_m"],
-                   path_err=s.get("path_length_error_pct"), ok=True)
+                   path_err=s.get("distance_error_pct"), ok=True)
         if s.get("kitti"):
             res.update(trans=s["kitti"]["translation_pct"], rot=s["kitti"]["rotation_deg_per_100m"])
     except (OSError, KeyError, ValueError, IndexError, TypeError) as e:
