@@ -8,6 +8,12 @@ cfear_add_test(test_sim
   LIBS cfear::sim cfear::datasets PNG::PNG
   LABELS unit)
 
+# Rendering on several threads: a unit test here, and the TSan tree's concurrency label.
+cfear_add_test(test_sim_parallel
+  SOURCES test_parallel_render.cpp
+  LIBS cfear::sim
+  LABELS unit concurrency)
+
 # One executable so a missing shared folder skips it as a whole (exit 77).
 cfear_add_test(test_sim_calibration
   SOURCES test_calibration.cpp

@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "cfear/sim/renderer.hpp"
 #include "cfear/sim/sensor_model.hpp"
 #include "cfear/sim/trajectory.hpp"
 #include "cfear/sim/world.hpp"
+
+#include <unistd.h>
 
 namespace cfear::sim::test {
 
@@ -40,6 +44,15 @@ inline Trajectory constant_speed(const World& w, double v, double seconds) {
     samples.push_back({v * static_cast<double>(k) * 1e-3, v, 0.0, 0.0});
   }
   return Trajectory(w.route, std::move(samples), kStart, dt);
+}
+
+// A fresh, empty folder under the temp dir for this process.
+inline std::filesystem::path temp_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("cfear-sim-test-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
 }
 
 // Distance from `p` to the nearest point of the world's route (sampled every 0.25 m).

@@ -19,10 +19,11 @@
 #include "cfear/sim/oxford_writer.hpp"
 #include "cfear/sim/rng.hpp"
 #include "cfear/sim/sequence.hpp"
+#include "sim_test_helpers.hpp"
 
-#include <unistd.h>
 
 using namespace cfear::sim;
+using cfear::sim::test::temp_dir;
 namespace fs = std::filesystem;
 
 namespace {
@@ -42,13 +43,6 @@ cfear::datasets::OwnedScan render(const SequenceSpec& spec, std::size_t k) {
   cfear::datasets::OwnedScan scan;
   for (std::size_t i = 0; i <= k; ++i) REQUIRE(src.next(scan));
   return scan;
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("cfear-sim-test-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 std::vector<std::vector<double>> read_numbers(const fs::path& file, char sep, bool skip_header) {
@@ -84,43 +78,6 @@ TEST_CASE("same seed gives the same bytes and another seed other bytes in any re
   cfear::datasets::OwnedScan d;
   fresh.render(seq->trajectory(), seq->scan_start_ns(3), d);
   CHECK(d.bins8 == a.bins8);
-}
-
-TEST_CASE("a sequence written on one thread or on three is the same, file for file") {
-  SequenceSpec spec = short_spec(WorldKind::Parking);
-  spec.duration_s = 3.0;
-  spec.crossing_vehicles = 2;
-  auto seq = std::make_shared<const Sequence>(spec);
-  const fs::path one = temp_dir("jobs1");
-  const fs::path three = temp_dir("jobs3");
-  std::vector<std::size_t> progress;
-  write_oxford_sequence(seq, one, [&](const WriteProgress& p) { progress.push_back(p.done); }, 1);
-  write_oxford_sequence(seq, three, {}, 3);
-  CHECK(progress.size() == seq->scan_count());
-  CHECK(std::is_sorted(progress.begin(), progress.end()));
-  std::size_t files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(one)) {
-    if (!e.is_regular_file()) continue;
-    const auto other = three / fs::relative(e.path(), one);
-    REQUIRE(fs::exists(other));
-    std::ifstream a(e.path(), std::ios::binary);
-    std::ifstream b(other, std::ios::binary);
-    const std::string bytes_a((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
-    const std::string bytes_b((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
-    CHECK(bytes_a == bytes_b);
-    ++files;
-  }
-  CHECK(files == seq->scan_count() + 5);  // PNGs, radar.timestamps, three ground truths, sequence.txt
-  fs::remove_all(one);
-  fs::remove_all(three);
-}
-
-TEST_CASE("a scan that cannot be written stops the writer with the file named") {
-  auto seq = std::make_shared<const Sequence>(short_spec(WorldKind::Parking));
-  const fs::path dir = temp_dir("readonly");
-  fs::create_directories(dir / "radar" / (std::to_string(seq->ground_truth(1).stamp_ns / 1000) + ".png"));
-  CHECK_THROWS_WITH(write_oxford_sequence(seq, dir, {}, 2), Catch::Contains(".png"));
-  fs::remove_all(dir);
 }
 
 TEST_CASE("SimSource streams every scan once with ground truth at the reference time") {
