@@ -142,8 +142,6 @@ constexpr std::array kEntries{
         "registration.prior_weight", "", "weight of the constant-velocity prediction (0 = off)"),
     entry<&C::registration, &RegistrationParams::lock_information>(
         "registration.lock_information", "", "less data information: motion held at the prediction (0 = off)"),
-    entry<&C::registration, &RegistrationParams::initial_search>(
-        "registration.initial_search", "", "search initial offsets while the velocity is unknown"),
     entry<&C::keyframes, &KeyframeParams::window>("keyframes.window", "", "s: keyframes registered against"),
     entry<&C::keyframes, &KeyframeParams::translation_m>("keyframes.translation_m", "m",
                                                          "new keyframe after this translation"),
@@ -280,22 +278,23 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
   c.keyframes.translation_m = 1.5;
   c.keyframes.rotation_deg = 5.0;
   if (name == "cfeard") {
-    // Ours, chosen on the accuracy suite (docs/accuracy.md): CFEAR-3's denser front end
-    // (k = 40, r = 3 m, intensity-weighted surfaces, 4 keyframes) with the hybrid cost:
-    // point-to-distribution for blob-like surfaces (open roads are mostly posts and trees),
-    // point-to-line for line-like ones (P2D's along-wall term only follows the sensor-fixed
-    // grid, which makes a featureless corridor look like standing still); a redescending (Cauchy) loss, which discounts moving vehicles
-    // instead of letting them pull linearly; a 3 m association radius, so the first pass
-    // still finds partners at the onset of a 40 deg/s turn; and the motion prior and lock for
+    // Ours, chosen on the accuracy suite's tuning half (docs/accuracy.md): CFEAR-3's front
+    // end (r = 3 m, intensity-weighted surfaces, 4 keyframes) with k = 20 (half the cost of
+    // k = 40, inside the CPU budget); the hybrid cost: point-to-distribution for blob-like
+    // surfaces (posts, trees), point-to-line for line-like ones, whose along-line term would
+    // only follow the sensor-attached wall pattern and make a featureless corridor look like
+    // standing still; a redescending (Cauchy) loss, which discounts moving vehicles instead of
+    // letting them pull linearly; a 3 m association radius, so the first pass still finds
+    // partners at the onset of a 40 deg/s turn; and the motion prior, with the lock at 2 for
     // directions the scene does not constrain.
     c.registration.cost = Cost::Hybrid;
     c.registration.loss = Loss::Cauchy;
     c.registration.association_radius_m = 3.0;
     c.registration.prior_weight = 1.0;
-    c.registration.lock_information = 1.0;
+    c.registration.lock_information = 2.0;
     c.keyframes.window = 4;
     c.surface.resolution_m = 3.0;
-    c.filter.k = 40;
+    c.filter.k = 20;
     c.surface.intensity_weighting = true;
   } else if (name == "cfear-1") {
     c.registration.cost = Cost::P2L;

@@ -187,14 +187,16 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
     // 4. Registration against the keyframe window; repeated with a better de-skew when the
     // registered motion says the velocity used for it was off.
     RegistrationOutcome out;
-    if (!velocity_known && rp.initial_search) {
-      registration.set_target(keyframes, rp);
-      guess = registration.search_initial({surface.data(), m}, guess, rp);
-    }
     for (std::uint32_t pass = 0;; ++pass) {
       registration.set_target(keyframes, rp);
       // The prediction is a prior only once a velocity was measured; before that it is a guess.
-      out = registration.align({surface.data(), m}, guess, rp, velocity_known ? &prediction : nullptr);
+      if (velocity_known) {
+        out = registration.align({surface.data(), m}, guess, rp, &prediction);
+      } else if (pass == 0) {
+        out = registration.align_from_start({surface.data(), m}, guess, rp);
+      } else {
+        out = registration.align({surface.data(), m}, guess, rp, nullptr);
+      }
       if (!out.converged || !(dt > 0.0) || pass >= config.motion.refine_passes || !config.motion.compensate) break;
       const Velocity2 measured = se2_log(previous_pose.inverse() * out.pose, dt);
       const bool redo_keyframe = first_provisional && keyframes.size() == 1;

@@ -87,27 +87,6 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
   return correspondence_count_;
 }
 
-SE2 Registration::search_initial(std::span<const SurfacePoint> source, const SE2& guess,
-                                const RegistrationParams& params) noexcept {
-  constexpr double kOffsets[] = {0.0, 2.5, -2.5, 5.0, -5.0, 7.5, 10.0};
-  constexpr double kYaws[] = {0.0, 5.0, -5.0, 10.0, -10.0};
-  SE2 best = guess;
-  double best_support = -1.0;
-  for (const double dx : kOffsets) {
-    for (const double dyaw : kYaws) {
-      const SE2 candidate = guess * SE2{dx, 0.0, dyaw * std::numbers::pi / 180.0};
-      associate(source, candidate, params.association_radius_m, params);
-      double support = 0.0;
-      for (std::uint32_t c = 0; c < correspondence_count_; ++c) support += correspondences_[c].weight;
-      if (support > best_support * 1.05) {  // prefer the earlier (smaller) offset on near ties
-        best_support = support;
-        best = candidate;
-      }
-    }
-  }
-  return best;
-}
-
 double Registration::evaluate(const SE2& pose, const RegistrationParams& params, Eigen::Matrix3d& h,
                               Eigen::Vector3d& g) const noexcept {
   // One loop per loss, so the loss is chosen once per evaluation, not once per residual.
@@ -149,6 +128,31 @@ double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Ma
   h << h00, h01, h02, h01, h11, h12, h02, h12, h22;
   g << g0, g1, g2;
   return cost;
+}
+
+double Registration::support(const SE2& pose, const RegistrationParams& params) const noexcept {
+  switch (params.loss) {
+    case Loss::Huber:
+      return support_with<HuberLoss>(pose, HuberLoss(params.loss_scale));
+    case Loss::Cauchy:
+      return support_with<CauchyLoss>(pose, CauchyLoss(params.loss_scale));
+    case Loss::None:
+      break;
+  }
+  return support_with<QuadraticLoss>(pose, QuadraticLoss(params.loss_scale));
+}
+
+template <typename Kernel>
+double Registration::support_with(const SE2& pose, const Kernel& kernel) const noexcept {
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  double sum = 0.0;
+  for (std::uint32_t k = 0; k < correspondence_count_; ++k) {
+    const Term& t = terms_[k];
+    const TermPieces q = point_to_target(c, s, pose.x, pose.y, t.px, t.py, t.tx, t.ty, t.o00, t.o01, t.o11);
+    sum += t.weight * kernel.weight(q.e2);
+  }
+  return sum;
 }
 
 // The prior's lever arm: a yaw error of 0.1 rad costs as much as a 1 m translation error.
@@ -294,6 +298,26 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
                                      : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * 1e6);
   out.converged = x.t().allFinite() && std::isfinite(x.yaw) && out.covariance.allFinite();
   return out;
+}
+
+RegistrationOutcome Registration::align_from_start(std::span<const SurfacePoint> source, const SE2& guess,
+                                                   const RegistrationParams& params) noexcept {
+  RegistrationOutcome best;
+  best.pose = guess;
+  double best_support = -1.0;
+  std::uint32_t iterations = 0;
+  for (const double dx : kStartOffsets_m) {
+    RegistrationOutcome out = align(source, guess * SE2{dx, 0.0, 0.0}, params, nullptr);
+    iterations += out.iterations;
+    if (!out.converged) continue;
+    const double s = support(out.pose, params);  // correspondences of the solution's last pass
+    if (s > best_support) {
+      best_support = s;
+      best = out;
+    }
+  }
+  best.iterations = iterations;
+  return best;
 }
 
 }  // namespace cfear

@@ -55,7 +55,7 @@ TEST_CASE("presets equal the published configurations", "[config]") {
   CHECK_FALSE(validate(Config{}));
 }
 
-TEST_CASE("the cfeard preset is CFEAR-3's front end with the hybrid cost, Cauchy, 3 m radius and the prior; the default", "[config]") {
+TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the hybrid cost, Cauchy, 3 m radius, the prior and lock; the default", "[config]") {
   const auto ours = preset("cfeard");
   const auto c3 = preset("cfear-3");
   REQUIRE(ours);
@@ -66,8 +66,10 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with the hybrid cost, Cauchy
   CHECK(ours->registration.loss_scale == 0.1);
   CHECK(ours->registration.association_radius_m == 3.0);
   CHECK(ours->registration.prior_weight == 1.0);
-  CHECK(ours->registration.lock_information == 1.0);
+  CHECK(ours->registration.lock_information == 2.0);
+  CHECK(ours->filter.k == 20);
   CHECK(c3->registration.association_radius_m == 2.0);  // the papers' radius
+  CHECK(c3->filter.k == 40);
   // Everything else is CFEAR-3's.
   Config same = *ours;
   same.registration.cost = c3->registration.cost;
@@ -75,6 +77,8 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with the hybrid cost, Cauchy
   same.registration.association_radius_m = c3->registration.association_radius_m;
   same.registration.prior_weight = c3->registration.prior_weight;
   same.registration.lock_information = c3->registration.lock_information;
+  same.filter.k = c3->filter.k;
+  same.capacity.max_points = c3->capacity.max_points;  // follows k
   for (const ParamInfo& p : parameters()) {
     INFO(p.name);
     CHECK(get_parameter(same, p.name) == get_parameter(*c3, p.name));

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -323,4 +324,38 @@ TEST_CASE("one residual serves every cost: e^2, gradient and Hessian match their
   const Eigen::Matrix2d line = target_information(Cost::Hybrid, t, reg, 10.0);
   CHECK(line(0, 0) == Approx(0.0).margin(1e-12));
   CHECK(line(1, 1) == Approx(1.0 / (reg + 0.01)));
+}
+
+TEST_CASE("with no velocity known, the start search finds a motion of metres that no-motion misses", "[registration]") {
+  // The first registration after a start at 37 m/s (or a gap): 9.3 m since the keyframe, further than the
+  // first pass's doubled association radius reaches from "no motion".
+  // A road lined with posts at irregular spacing (no walls): every post is a local minimum.
+  std::vector<Eigen::Vector2d> world;
+  std::uint32_t lcg = 12345;
+  const auto uniform = [&] { return (lcg = lcg * 1664525U + 1013904223U) / 4294967296.0; };
+  for (double x = -60.0; x < 80.0; x += 4.0 + 6.0 * uniform()) {
+    const Eigen::Vector2d c(x, (uniform() < 0.5 ? -1.0 : 1.0) * (6.0 + 4.0 * uniform()));
+    for (int i = 0; i < 16; ++i) {
+      const double a = 2.0 * std::numbers::pi * i / 16.0;
+      world.push_back(c + 0.4 * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    }
+  }
+  SurfaceParams sp;
+  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
+  const SE2 truth{9.3, 0.2, 1.0 * kDeg};
+  const auto source = moved(target, truth);
+  RegistrationParams rp;  // the default estimator's
+  Setup s;
+  const auto plain = register_once(s, target, source, SE2{}, rp);
+  INFO("from no motion: " << plain.pose.x << ", " << plain.pose.y);
+  CHECK(std::abs(plain.pose.x - truth.x) > 0.5);  // the failure the search exists for
+  const auto found = s.reg.align_from_start(source, SE2{}, rp);
+  REQUIRE(found.converged);
+  CHECK(std::abs(found.pose.x - truth.x) < 0.01);
+  CHECK(std::abs(found.pose.y - truth.y) < 0.01);
+  CHECK(std::abs(found.pose.yaw - truth.yaw) < 0.05 * kDeg);
+  // Standing still is found as standing still, not as one of the offsets.
+  const auto still = s.reg.align_from_start(target, SE2{}, rp);
+  REQUIRE(still.converged);
+  CHECK(still.pose.t().norm() < 0.01);
 }

@@ -32,7 +32,7 @@ struct SensorParams {
 };
 
 struct FilterParams {
-  std::uint32_t k = 40;         // strongest returns kept per azimuth
+  std::uint32_t k = 20;         // strongest returns kept per azimuth
   double z_min = 60.0;          // minimum intensity, in the scan's bin units
   double min_range_m = 2.5;     // gate applied before choosing the k strongest
   double max_range_m = 250.0;
@@ -81,10 +81,7 @@ struct RegistrationParams {
   // motion is held at the prediction, so sensor-attached artefacts cannot pull the velocity
   // toward zero along a featureless corridor. Applies once a velocity is known (as the prior
   // does), whatever prior_weight is. 0: off.
-  double lock_information = 1.0;
-  // With no velocity yet (first scans after start/reset), try a few forward/backward and yaw
-  // offsets as initial guesses so that a start at speed still converges.
-  bool initial_search = true;
+  double lock_information = 2.0;
 };
 
 struct KeyframeParams {
@@ -103,8 +100,8 @@ struct Config {
   KeyframeParams keyframes;
 };
 
-// Named configurations: "cfeard" (ours, the default: CFEAR-3's front end, hybrid P2D/P2L cost, Cauchy loss,
-// 3 m association radius, motion prior and lock) and
+// Named configurations: "cfeard" (ours, the default: CFEAR-3's front end with k = 20, hybrid
+// P2D/P2L cost, Cauchy loss, 3 m association radius, motion prior and lock) and
 // the published "cfear-1", "cfear-2", "cfear-3" (Huber loss, no prior, as in the papers);
 // sensors: "cts350x" (Oxford, 0.0438 m, 3768 bins), "cir204" (MulRan/Boreas, z_min 70).
 // nullopt for an unknown name. A default-constructed Config equals preset("cfeard") apart

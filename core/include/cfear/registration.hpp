@@ -52,10 +52,14 @@ class Registration {
   RegistrationOutcome align(std::span<const SurfacePoint> source, const SE2& guess,
                             const RegistrationParams& params, const SE2* prior = nullptr) noexcept;
 
-  // Coarse search for a start when no velocity is known: offsets along x (-5 .. 10 m) and
-  // in yaw (-10 .. 10 deg) around `guess`; returns the one with the most support.
-  SE2 search_initial(std::span<const SurfacePoint> source, const SE2& guess,
-                     const RegistrationParams& params) noexcept;
+  // With no velocity known (start, reset, after a gap) the motion since the keyframe may be
+  // several metres, and `align` from "no motion" converges to the nearest minimum: at speed a
+  // wrong one, or standing still (sensor-attached returns look alike from scan to scan). This
+  // aligns from each of kStartOffsets_m ahead of `guess` and keeps the solution that most of
+  // the scan agrees with: the largest robust support (sum of weight x robust weight).
+  static constexpr double kStartOffsets_m[] = {0.0, 2.5, 5.0, 7.5, 10.0, -2.5};
+  RegistrationOutcome align_from_start(std::span<const SurfacePoint> source, const SE2& guess,
+                                       const RegistrationParams& params) noexcept;
 
   // Association at `pose` with `radius`; exposed for tests. Returns the number found.
   std::uint32_t associate(std::span<const SurfacePoint> source, const SE2& pose, double radius,
@@ -87,6 +91,10 @@ class Registration {
                   Eigen::Vector3d& g) const noexcept;
   template <typename Kernel>
   double accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  // Sum over the current correspondences of weight x robust weight at `pose`.
+  double support(const SE2& pose, const RegistrationParams& params) const noexcept;
+  template <typename Kernel>
+  double support_with(const SE2& pose, const Kernel& kernel) const noexcept;
   // Data cost plus the prior's (when `prior` is given), with its H and g.
   double evaluate_total(const SE2& pose, const RegistrationParams& params, const SE2* prior, Eigen::Matrix3d& h,
                         Eigen::Vector3d& g) const noexcept;
