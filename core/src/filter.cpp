@@ -33,7 +33,7 @@ std::uint32_t collect(const Bin* row, std::uint32_t first, std::uint32_t last, B
   constexpr std::uint32_t kLanes = 16 / sizeof(Bin);
   constexpr std::uint32_t kLaneBits = 8 * sizeof(Bin);
   constexpr std::uint64_t kTopBits = sizeof(Bin) == 1 ? 0x8080808080808080ULL : 0x8000800080008000ULL;
-  Vec t;
+  Vec t{};
   for (std::uint32_t i = 0; i < kLanes; ++i) t[i] = threshold;
   std::uint32_t n = 0;
   std::uint32_t j = first;

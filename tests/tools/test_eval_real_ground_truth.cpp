@@ -187,3 +187,39 @@ TEST_CASE("Boreas radar_poses.csv: a z-up estimate (easting, northing, heading) 
     CHECK_THROWS_WITH(eval::read_trajectory(tmp / "headless.csv"), Contains("headless.csv:1") && Contains("--gt-format"));
   }
 }
+
+// Guards on the held-out real data (docs/accuracy.md, "Real data"): the bounds sit a margin
+// above what each preset measured when the default was frozen, so a change that makes the
+// estimator worse on real scans fails here even though no value was ever chosen on them.
+TEST_CASE("Oxford sample: every preset tracks the real drive within its guard") {
+  const OxfordSample sample;
+  struct Guard {
+    const char* preset;
+    double mean_translation_m;  // per-pair translation error
+    double distance_pct;        // |end-to-end distance error|
+  };
+  // At the freeze (437be50, release): cfeard 0.080 m / -1.65 %, cfear-1 0.089 / -1.53,
+  // cfear-2 0.091 / -1.62, cfear-3 0.061 / -0.26 (docs/accuracy.md, "Real data").
+  const Guard guards[] = {{"cfeard", 0.09, 2.0}, {"cfear-1", 0.10, 2.0}, {"cfear-2", 0.10, 2.0}, {"cfear-3", 0.07, 0.5}};
+  for (const Guard& g : guards) {
+    test::TempDir tmp;
+    cli::ReplayOptions options;
+    options.source.kind = cli::DatasetKind::Oxford;
+    options.source.path = sample.csv.parent_path().parent_path();
+    options.out_dir = tmp / "out";
+    options.preset = g.preset;
+    options.progress = false;
+    std::ostringstream log;
+    const auto summary = cli::run_replay(options, log);
+    REQUIRE(summary.scans == 11);
+    CHECK(summary.prediction_only == 0);
+    const auto result = eval::evaluate_sequence("oxford", eval::read_trajectory(sample.csv),
+                                                eval::read_trajectory(tmp / "out" / cli::kTumPoses), {});
+    INFO(g.preset << ": mean per-pair " << result.rpe.mean_translation_m << " m, "
+                  << result.rpe.mean_rotation_deg << " deg; distance " << result.distance_error_pct << " %");
+    CHECK(result.rpe.pairs == 10);
+    CHECK(result.rpe.mean_translation_m < g.mean_translation_m);
+    CHECK(std::abs(result.distance_error_pct) < g.distance_pct);
+    CHECK(result.rpe.mean_rotation_deg < 0.2);
+  }
+}
