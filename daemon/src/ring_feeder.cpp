@@ -71,6 +71,8 @@ bool RingFeeder::on_configuration(const nt::Configuration& c) {
   configured_ = true;
   seen_in_rotation_ = pushed_in_rotation_ = last_index_ = 0;
   end_rotation_after_ = false;
+  seen_any_ = false;
+  fft_message_bytes_ = 0;
   bump(s_.counters.configs_accepted);
   push_marker(AzimuthSlot::Kind::Geometry, g);
   char text[120];
@@ -93,6 +95,8 @@ bool RingFeeder::on_fft(const nt::FftData& fft, std::int64_t recv_ns, std::int64
     return false;
   }
   track_rotation(fft.azimuth);
+  seen_any_ = true;
+  fft_message_bytes_ = nt::fft_message_size(bins, fft.depth);
   if (!flush_marker()) return drop_azimuth();
   AzimuthSlot* slot = write_slot();
   if (slot == nullptr) return drop_azimuth();
@@ -134,6 +138,12 @@ void RingFeeder::track_rotation(std::uint16_t ticks) {
   ++seen_in_rotation_;
   last_index_ = index;
   if (index == n - 1) end_rotation_after_ = true;
+}
+
+std::uint32_t RingFeeder::azimuths_to_rotation_end() const noexcept {
+  if (!configured_ || !seen_any_) return 0;
+  const std::uint32_t n = geometry_.azimuths;
+  return last_index_ + 1 >= n ? n : n - 1 - last_index_;
 }
 
 void RingFeeder::end_rotation() {

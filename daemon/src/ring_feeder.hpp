@@ -32,6 +32,14 @@ class RingFeeder {
   // `recv_wall_ns`: the stamp for FFT packets that carry none.
   Drained drain(navtech::StreamDecoder& decoder, std::int64_t recv_ns, std::int64_t recv_wall_ns);
 
+  // Where the stream is in the current rotation, for the rx thread's wake-up threshold: FFT
+  // packets still to come up to and including the rotation's last index (a whole rotation
+  // when that index was the last one seen; 0 before a configuration or the first packet),
+  // and the size of the last FFT message.
+  std::uint32_t azimuths_to_rotation_end() const noexcept;
+  std::size_t fft_message_bytes() const noexcept { return fft_message_bytes_; }
+  const assembly::Geometry& geometry() const noexcept { return geometry_; }
+
   void push_marker(AzimuthSlot::Kind kind, const assembly::Geometry& g = {});
   bool flush_marker();  // false while a marker is still pending (ring full)
 
@@ -51,6 +59,8 @@ class RingFeeder {
   std::uint32_t dropped_pending_ = 0;
   std::uint32_t seen_in_rotation_ = 0, pushed_in_rotation_ = 0, last_index_ = 0;
   bool end_rotation_after_ = false;
+  bool seen_any_ = false;  // an FFT packet since the configuration
+  std::size_t fft_message_bytes_ = 0;
   bool has_pending_marker_ = false;
   AzimuthSlot::Kind pending_marker_ = AzimuthSlot::Kind::Disconnected;
   assembly::Geometry pending_geometry_;

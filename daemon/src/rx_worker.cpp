@@ -1,7 +1,16 @@
 // rx thread, radar input: Navtech TCP client -> decoder -> RingFeeder -> azimuth ring. Never
 // blocks on the ring: when it is full the azimuth is dropped and the next slot says how many
 // were lost before it.
+//
+// Receive batching: a radar sends one packet per azimuth (1600 a second for a CTS350-X), and
+// waking for each one costs far more than moving its bytes. So the socket's wake-up threshold
+// is set to the bytes that complete the current rotation, at most radar.receive_batch_bytes:
+// the thread wakes a few dozen times per rotation, and exactly when the rotation's last
+// packet is in (the scan is not delayed). If those bytes never come (azimuths missing, the
+// radar stopped) the receive times out shortly after the rotation should have ended and takes
+// what is queued.
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "cfear/navtech/encode.hpp"
@@ -15,6 +24,7 @@ namespace {
 
 namespace nt = cfear::navtech;
 constexpr int kPollSliceMs = 50;  // bounds stop latency and heartbeat spacing
+constexpr int kWakeSlackMs = 2;   // how far past its expected arrival a batch may be waited for
 
 class RxWorker final : public Worker {
  public:
@@ -77,7 +87,7 @@ class RxWorker final : public Worker {
     while (!stopping()) {
       s_.rx_beat.beat();
       feeder_.flush_marker();
-      const nt::TcpClient::Io io = client_.receive(decoder_, kPollSliceMs);
+      const nt::TcpClient::Io io = client_.receive(decoder_, arm_wake());
       const std::int64_t now = mono_ns();
       if (io == nt::TcpClient::Io::Timeout) {
         if (now - last_bytes > static_cast<std::int64_t>(cfg_.silence_timeout_ms) * 1'000'000) {
@@ -103,6 +113,25 @@ class RxWorker final : public Worker {
     bump(s_.counters.garbage_bytes, decoder_.stats().bytes_skipped - skipped0);
     bump(s_.counters.resyncs, decoder_.stats().resyncs - resyncs0);
     return streamed;
+  }
+
+  // Sets the wake-up threshold for the next receive (see the top of the file) and returns its
+  // timeout in ms.
+  int arm_wake() noexcept {
+    const std::uint32_t left = feeder_.azimuths_to_rotation_end();
+    const std::size_t message = feeder_.fft_message_bytes();
+    if (cfg_.receive_batch_bytes == 0 || left == 0 || message == 0) {
+      client_.set_wake_threshold(1);
+      return kPollSliceMs;
+    }
+    // Bytes of the rotation already received sit in the decoder as a partial message.
+    const std::size_t rest = std::size_t{left} * message, have = decoder_.buffered();
+    const std::size_t want = std::min<std::size_t>(rest > have ? rest - have : 1, cfg_.receive_batch_bytes);
+    client_.set_wake_threshold(want);
+    const assembly::Geometry& g = feeder_.geometry();
+    const double packets_per_s = g.azimuths * (g.rotation_hz > 0.1 ? g.rotation_hz : 4.0);
+    const double ms = std::ceil(static_cast<double>(want) / static_cast<double>(message)) * 1000.0 / packets_per_s;
+    return std::min(kPollSliceMs, static_cast<int>(std::ceil(ms)) + kWakeSlackMs);
   }
 
   // A configuration was accepted: ask the radar for FFT data.

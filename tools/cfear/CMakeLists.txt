@@ -9,6 +9,7 @@ add_library(cfear_cli STATIC
   replay_source.cpp
   replay_writer.cpp
   replay_command.cpp
+  replay_bench.cpp
   eval_command.cpp
 )
 target_include_directories(cfear_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,12 +1,16 @@
 // `cfear replay`: command-line options -> ReplayOptions -> run_replay.
 #include <CLI/CLI.hpp>
 
+#include <sched.h>
+
+#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "cfear/config.hpp"
 #include "commands.hpp"
 #include "replay.hpp"
+#include "replay_bench.hpp"
 
 namespace cfear::cli {
 namespace {
@@ -41,6 +45,7 @@ void print_parameters(const Config& config) {
 void add_replay_command(CLI::App& app) {
   auto options = std::make_shared<ReplayOptions>();
   auto list_params = std::make_shared<bool>(false);
+  auto bench = std::make_shared<BenchOptions>();
   auto* cmd = app.add_subcommand("replay", "Run the odometry over a recorded radar sequence and write poses");
   cmd->footer(
       "Writes into --out: poses_kitti.txt (one 3x4 pose per scan), times.txt (its stamps, s),\n"
@@ -114,9 +119,17 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--max-scans", options->max_scans, "Stop after this many scans (0 = all)");
   cmd->add_flag("--skip-bad", options->skip_bad_scans,
                 "Count an unreadable scan as dropped and go on (default: stop with an error)");
+  cmd->add_option("--bench", bench->json,
+                  "Benchmark instead of writing poses: time the estimator per stage over the loaded sequence, "
+                  "pinned to one core; JSON to this file (- = stdout), a table on stderr");
+  cmd->add_option("--repeat", bench->repeat, "--bench: timed passes over the sequence")->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--warmup", bench->warmup, "--bench: untimed passes first")->capture_default_str();
+  cmd->add_option("--cpu", bench->cpu, "--bench: core to pin to (default: the current one)")
+      ->check(CLI::Range(0, CPU_SETSIZE - 1));
   cmd->add_flag_callback("--quiet", [options] { options->progress = false; }, "No progress line on stderr");
 
-  cmd->callback([options, list_params] {
+  cmd->callback([options, list_params, bench] {
     try {
       if (*list_params) {
         const datasets::SensorInfo sensor = options->source.path.empty()
@@ -127,6 +140,18 @@ void add_replay_command(CLI::App& app) {
       }
       if (options->source.path.empty())
         throw ReplayError("no input: give one of --oxford, --boreas, --mulran, --mulran-ray, --polar, --capture");
+      if (!bench->json.empty()) {
+        const BenchReport report = run_replay_bench(*options, *bench, std::cerr);
+        print_bench_table(report, std::cerr);
+        const std::string json = bench_json(report);
+        if (bench->json == "-") {
+          std::cout << json << std::flush;
+        } else {
+          std::ofstream out(bench->json);
+          if (!(out << json)) throw ReplayError("--bench: cannot write " + bench->json.string());
+        }
+        return;
+      }
       if (options->out_dir.empty()) throw ReplayError("--out DIR is required");
       const ReplaySummary s = run_replay(*options, std::cerr);
       std::fprintf(stderr,

@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -40,6 +41,16 @@ TcpClient::~TcpClient() { close(); }
 void TcpClient::close() noexcept {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+  wake_threshold_ = 1;  // a new socket starts at the kernel default
+}
+
+bool TcpClient::set_wake_threshold(std::size_t bytes) noexcept {
+  bytes = std::clamp<std::size_t>(bytes, 1, 1U << 30);
+  if (fd_ < 0 || bytes == wake_threshold_) return fd_ >= 0;
+  const int value = static_cast<int>(bytes);
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVLOWAT, &value, sizeof value) != 0) return false;
+  wake_threshold_ = bytes;
+  return true;
 }
 
 std::string TcpClient::connect(const std::string& host, std::uint16_t port, std::uint32_t timeout_ms,
@@ -106,7 +117,9 @@ TcpClient::Io TcpClient::receive(StreamDecoder& decoder, int timeout_ms) noexcep
   }
   pollfd p{fd_, POLLIN, 0};
   const int ready = ::poll(&p, 1, timeout_ms);
-  if (ready == 0) return Io::Timeout;
+  // Below a wake threshold a timeout may leave bytes queued: take them (the socket is
+  // non-blocking, and recv() returns what is there).
+  if (ready == 0 && wake_threshold_ <= 1) return Io::Timeout;
   if (ready < 0) {
     if (errno == EINTR) return Io::Timeout;
     error_ = std::string("poll: ") + std::strerror(errno);

@@ -30,6 +30,14 @@ class TcpClient {
   // Waits up to timeout_ms for bytes and receives as many as fit into the decoder's write
   // area. Closed: the peer closed the connection; Error: see error().
   Io receive(StreamDecoder& decoder, int timeout_ms) noexcept;
+  // Wake-up threshold (SO_RCVLOWAT): receive() is woken only once `bytes` are queued, so a
+  // stream of small packets costs one wake-up per batch instead of one per packet. When
+  // receive() times out below the threshold it still takes whatever is queued (no byte
+  // waits longer than the timeout). 1 (the default, reset on connect) = wake on every byte.
+  // Calls that do not change the value make no system call. False if the socket refused it.
+  bool set_wake_threshold(std::size_t bytes) noexcept;
+  std::size_t wake_threshold() const noexcept { return wake_threshold_; }
+
   // Sends all bytes (one message per call) within timeout_ms.
   bool send_all(std::span<const std::uint8_t> bytes, int timeout_ms) noexcept;
 
@@ -40,6 +48,7 @@ class TcpClient {
   int fd_ = -1;
   std::string error_;
   std::uint64_t bytes_received_ = 0;
+  std::size_t wake_threshold_ = 1;
 };
 
 }  // namespace cfear::navtech
