@@ -12,7 +12,9 @@
 //
 // Usage: cfeard_latency_bench <path-to-cfeard> [seconds=60] [preset=cfeard]
 //            [--oxford DIR] [--first-scan N] [--cpu N] [--radar-cpu N] [--json FILE]
-//   --cpu pins cfeard (all threads) to one core, --radar-cpu the fake radar to another.
+//            [--receive-batch-bytes N]
+//   --cpu pins cfeard (all threads) to one core, --radar-cpu the fake radar to another;
+//   --receive-batch-bytes sets cfeard's radar.receive_batch_bytes (0: wake on every packet).
 #include <dirent.h>
 #include <sched.h>
 #include <signal.h>
@@ -140,7 +142,7 @@ cfear::datasets::OwnedScan owned(const SyntheticScan& s, double resolution_m) {
 int usage(const char* argv0, const std::string& why) {
   std::fprintf(stderr,
                "%s: %s\nusage: %s <cfeard> [seconds=60] [preset=cfeard] [--oxford DIR] [--first-scan N] "
-               "[--cpu N] [--radar-cpu N] [--json FILE]\n",
+               "[--cpu N] [--radar-cpu N] [--json FILE] [--receive-batch-bytes N]\n",
                argv0, why.c_str(), argv0);
   return 2;
 }
@@ -151,7 +153,7 @@ int main(int argc, char** argv) {
   if (argc < 2) return usage(argv[0], "no cfeard given");
   const std::string cfeard = argv[1];
   int seconds = 60;
-  std::string preset = "cfeard", oxford, json_path;
+  std::string preset = "cfeard", oxford, json_path, batch_bytes;
   int cpu = -1, radar_cpu = -1, positional = 0;
   std::size_t first_scan = 0;
   for (int i = 2; i < argc; ++i) {
@@ -163,6 +165,7 @@ int main(int argc, char** argv) {
       else if (a == "--json") json_path = v;
       else if (a == "--cpu") cpu = std::atoi(v.c_str());
       else if (a == "--radar-cpu") radar_cpu = std::atoi(v.c_str());
+      else if (a == "--receive-batch-bytes") batch_bytes = v;
       else if (a == "--first-scan") first_scan = static_cast<std::size_t>(std::atol(v.c_str()));
       else return usage(argv[0], "unknown option " + a);
     } else if (positional++ == 0) {
@@ -243,6 +246,7 @@ int main(int argc, char** argv) {
   const std::string log = temp_path("bench.log");
   const std::string config_path = temp_path("bench.toml");
   std::ofstream(config_path) << "[radar]\naddress = \"127.0.0.1\"\nport = " << radar.port()
+                             << (batch_bytes.empty() ? "" : "\nreceive_batch_bytes = " + batch_bytes)
                              << "\n[estimator]\npreset = \"" << preset << "\"\n"
                              << "[can]\nsinks = [\"candump:" << log << "\"]\n"
                              << "[supervision]\nstatus_interval_ms = 500\n[log]\nlevel = \"warn\"\n";
@@ -331,7 +335,8 @@ int main(int argc, char** argv) {
   if (!json_path.empty()) {
     std::ofstream out(json_path);
     out << "{\n  \"source\": \"" << (oxford.empty() ? std::string("synthetic") : oxford) << "\",\n  \"preset\": \""
-        << preset << "\",\n  \"scans\": " << n_scans << ",\n  \"seconds\": " << streamed_s
+        << preset << "\",\n  \"receive_batch_bytes\": \"" << (batch_bytes.empty() ? "default" : batch_bytes)
+        << "\",\n  \"scans\": " << n_scans << ",\n  \"seconds\": " << streamed_s
         << ",\n  \"packets\": " << packets << ",\n  \"cpu\": " << cpu << ",\n  \"latency_p50_ms\": " << p50
         << ",\n  \"latency_p99_ms\": " << p99 << ",\n  \"outside_p50_ms\": " << out_p50
         << ",\n  \"outside_p99_ms\": " << out_p99 << ",\n  \"outside_max_ms\": " << out_max

@@ -7,6 +7,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstring>
 #include <thread>
 
@@ -29,7 +30,9 @@ Shared::Shared(const DaemonConfig& c)
 
 namespace {
 
-constexpr std::int64_t kTickNs = 20'000'000;
+// The supervisor's tick: events, STATUS and watchdog pings are due on 50 ms boundaries at
+// worst, unless an interval configured shorter needs a finer tick.
+constexpr std::int64_t kMaxTickNs = 50'000'000;
 
 std::string ms(std::int64_t ns) {
   return fmt::format("{:.1f}ms", static_cast<double>(ns) * 1e-6);
@@ -181,9 +184,12 @@ struct Daemon::Impl {
     notifier.ready();
     std::int64_t next_status = t0 + status_ns, next_ping = t0, next_log = t0 + 10 * status_ns;
     const bool exit_at_end = config.radar.from_capture() && config.radar.exit_at_end;
+    std::int64_t tick_ns = std::min(kMaxTickNs, status_ns / 2);
+    if (ping_ns > 0) tick_ns = std::min(tick_ns, ping_ns / 2);
+    tick_ns = std::max<std::int64_t>(tick_ns, 5'000'000);
     while (!stop_requested.load()) {
       if (exit_at_end && shared.output_done.load(std::memory_order_acquire)) break;  // capture fully replayed
-      sleep_ns(kTickNs);
+      sleep_ns(tick_ns);
       const std::int64_t now = mono_ns();
       drain_events(shared.rx_events, limiter, log, now);
       drain_events(shared.odometry_events, limiter, log, now);

@@ -17,7 +17,6 @@ using assembly::ScanAssembler;
 using assembly::ScanFate;
 
 constexpr std::int64_t kIdleSleepNs = 1'000'000;
-constexpr std::int64_t kWaitNs = 20'000'000;  // bounds heartbeat spacing and stop latency
 
 class OdometryWorker final : public Worker {
  public:
@@ -27,7 +26,8 @@ class OdometryWorker final : public Worker {
                    s.config.assembly.max_missing_share),
         odometry_(s.config.estimator.core),
         budget_ns_(static_cast<std::int64_t>(s.config.budget.budget_ms * 1e6)),
-        resets_(static_cast<std::int64_t>(s.config.assembly.reset_gap_ms) * 1'000'000) {}
+        resets_(static_cast<std::int64_t>(s.config.assembly.reset_gap_ms) * 1'000'000),
+        wait_ns_(idle_wait_ns(s.config)) {}
 
   void run() override {
     while (!s_.stop.load(std::memory_order_relaxed)) {
@@ -46,7 +46,7 @@ class OdometryWorker final : public Worker {
           s_.odometry_done.store(true, std::memory_order_release);
           s_.results_bell.ring();
         }
-        s_.azimuths_bell.wait(ticket, kWaitNs);  // rx rings at the end of each rotation
+        s_.azimuths_bell.wait(ticket, wait_ns_);  // rx rings at the end of each rotation
         continue;
       }
       const std::size_t finished = feed(*slot);
@@ -154,6 +154,7 @@ class OdometryWorker final : public Worker {
   cfear::Odometry odometry_;
   std::int64_t budget_ns_;
   assembly::ResetRule resets_;
+  std::int64_t wait_ns_;  // bounds heartbeat spacing and stop latency
   std::uint64_t sweep_resets_ = 0;
   std::uint64_t sequence_ = 0;
 };

@@ -14,7 +14,6 @@ namespace cfear::daemon {
 namespace {
 
 namespace cc = cfear::can;
-constexpr std::int64_t kWaitNs = 20'000'000;  // idle wake-up: status sets, sink service, heartbeat
 constexpr std::int64_t kCycleNs = cc::kCycleTimeMs * 1'000'000;
 constexpr std::int64_t kServiceNs = 100'000'000;
 
@@ -90,7 +89,11 @@ class OutputWorker final : public Worker {
       }
       if (now - last_set_ns_ >= 2 * kCycleNs && now - last_status_ns_ >= kCycleNs) status_only(now);
       update_fault(now);
-      s_.results_bell.wait(ticket, kWaitNs);
+      // Sleep until the next thing due (sink service, a status-only set, the fault output
+      // going stale), a result, or the heartbeat's idle wait, whichever comes first.
+      const std::int64_t status_due = std::max(last_set_ns_ + 2 * kCycleNs, last_status_ns_ + kCycleNs);
+      const std::int64_t due = std::min({next_service, status_due, now + idle_wait_ns(s_.config)});
+      s_.results_bell.wait(ticket, std::max<std::int64_t>(due - now, 1'000'000));
     }
     for (auto& sink : res_.sinks) sink->flush();
     res_.gpio->set_fault(true);

@@ -32,6 +32,14 @@ inline void sleep_ns(std::int64_t ns) noexcept {
   nanosleep(&ts, nullptr);
 }
 
+// How long an idle worker sleeps between heartbeats: every wake-up costs CPU (tens of us on a
+// virtualised vehicle computer), so as long as the supervisor still sees a beat well within
+// its stall timeout (a quarter of it), and at most 100 ms so stopping stays quick.
+inline std::int64_t idle_wait_ns(const DaemonConfig& c) noexcept {
+  const std::int64_t quarter = static_cast<std::int64_t>(c.supervision.stall_timeout_ms) * 250'000;
+  return quarter < 100'000'000 ? quarter : 100'000'000;
+}
+
 // One worker's liveness: the monotonic time of its last loop iteration.
 struct Heartbeat {
   alignas(kCacheLine) std::atomic<std::int64_t> last_ns{0};

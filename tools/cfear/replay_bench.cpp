@@ -61,6 +61,11 @@ std::string num(double v) {
   return text;
 }
 
+class ThreadCpuClock final : public StageClock {
+ public:
+  std::int64_t now_ns() const noexcept override { return clock_ns(CLOCK_THREAD_CPUTIME_ID); }
+};
+
 }  // namespace
 
 StageStats stage_stats(std::string name, std::vector<std::int64_t> ns) {
@@ -84,6 +89,8 @@ StageStats stage_stats(std::string name, std::vector<std::int64_t> ns) {
 
 BenchReport run_replay_bench(const ReplayOptions& options, const BenchOptions& bench, std::ostream& log) {
   if (bench.repeat < 1) throw ReplayError("--repeat must be at least 1");
+  if (bench.clock != "wall" && bench.clock != "cpu")
+    throw ReplayError("--bench-clock must be wall or cpu, got '" + bench.clock + "'");
   auto source = open_source(options.source);
   const Config config = make_config(options, source->sensor());
 
@@ -101,14 +108,16 @@ BenchReport run_replay_bench(const ReplayOptions& options, const BenchOptions& b
   BenchReport report;
   report.source = options.source.path.string();
   report.preset = options.preset;
+  report.clock = bench.clock;
   report.sets = options.sets;
   report.cpu = pin_to(bench.cpu);
   report.repeat = bench.repeat;
   report.warmup = bench.warmup;
   report.scans_per_pass = scans.size();
 
-  const SteadyStageClock clock;
-  Odometry odometry(config, &clock);
+  const SteadyStageClock wall_clock;
+  const ThreadCpuClock cpu_clock;
+  Odometry odometry(config, bench.clock == "cpu" ? static_cast<const StageClock*>(&cpu_clock) : &wall_clock);
   const bool capture = options.source.kind == DatasetKind::Capture;
   const std::size_t samples = static_cast<std::size_t>(bench.repeat) * scans.size();
   std::vector<std::int64_t> filter, compensation, surface, registration, rest, total, call_wall, call_cpu;
@@ -174,6 +183,7 @@ BenchReport run_replay_bench(const ReplayOptions& options, const BenchOptions& b
 std::string bench_json(const BenchReport& r) {
   std::ostringstream o;
   o << "{\n  \"source\": " << json_string(r.source) << ",\n  \"preset\": " << json_string(r.preset)
+    << ",\n  \"stage_clock\": " << json_string(r.clock)
     << ",\n  \"sets\": [";
   for (std::size_t i = 0; i < r.sets.size(); ++i) o << (i ? ", " : "") << json_string(r.sets[i]);
   o << "],\n  \"cpu\": " << r.cpu << ",\n  \"repeat\": " << r.repeat << ",\n  \"warmup\": " << r.warmup
@@ -196,9 +206,10 @@ std::string bench_json(const BenchReport& r) {
 }
 
 void print_bench_table(const BenchReport& r, std::ostream& out) {
-  char line[160];
-  std::snprintf(line, sizeof line, "replay --bench: %s, preset %s, %zu scans x %u passes (+%u warm-up) on cpu %d\n",
-                r.source.c_str(), r.preset.c_str(), r.scans_per_pass, r.repeat, r.warmup, r.cpu);
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "replay --bench: %s, preset %s, %zu scans x %u passes (+%u warm-up) on cpu %d, %s stage clock\n",
+                r.source.c_str(), r.preset.c_str(), r.scans_per_pass, r.repeat, r.warmup, r.cpu, r.clock.c_str());
   out << line;
   std::snprintf(line, sizeof line,
                 "  per scan: %.0f points, %.0f surface points, %.0f correspondences, %.1f iterations; ok %zu/%zu\n",

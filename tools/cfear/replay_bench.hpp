@@ -18,6 +18,9 @@ struct BenchOptions {
   std::uint32_t repeat = 5;    // timed passes
   std::uint32_t warmup = 1;    // untimed passes first (page faults, caches, branch predictors)
   int cpu = -1;                // core to pin to; -1 = the core the process is running on
+  // The estimator's stage clock: "wall" (steady clock: what a deadline sees) or "cpu" (this
+  // thread's CPU time: what the code costs, without preemption on a shared machine).
+  std::string clock = "wall";
 };
 
 struct StageStats {
@@ -28,6 +31,7 @@ struct StageStats {
 struct BenchReport {
   std::string source;  // the folder or file
   std::string preset;
+  std::string clock;
   std::vector<std::string> sets;
   int cpu = -1;
   std::uint32_t repeat = 0, warmup = 0;

@@ -125,6 +125,10 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--repeat", bench->repeat, "--bench: timed passes over the sequence")->capture_default_str()
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--warmup", bench->warmup, "--bench: untimed passes first")->capture_default_str();
+  cmd->add_option("--bench-clock", bench->clock,
+                  "--bench: stage clock, wall (steady clock) or cpu (thread CPU time, immune to preemption)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"wall", "cpu"}));
   cmd->add_option("--cpu", bench->cpu, "--bench: core to pin to (default: the current one)")
       ->check(CLI::Range(0, CPU_SETSIZE - 1));
   cmd->add_flag_callback("--quiet", [options] { options->progress = false; }, "No progress line on stderr");
