@@ -29,12 +29,7 @@ constexpr int kWakeSlackMs = 2;   // how far past its expected arrival a batch m
 class RxWorker final : public Worker {
  public:
   explicit RxWorker(Shared& s)
-      : s_(s), cfg_(s.config.radar), decoder_(rx_decoder_limits()), feeder_(s, RingFeeder::WhenFull::Drop) {
-    // A window several batches deep: the radar never stalls on a full window just short of
-    // the wake-up threshold (which would hold a batch until the receive timeout).
-    if (cfg_.receive_batch_bytes > 0)
-      client_.set_receive_buffer(std::max<std::size_t>(std::size_t{8} * cfg_.receive_batch_bytes, 1U << 20));
-  }
+      : s_(s), cfg_(s.config.radar), decoder_(rx_decoder_limits()), feeder_(s, RingFeeder::WhenFull::Drop) {}
 
   void run() override {
     std::uint32_t backoff = cfg_.reconnect_min_ms;

@@ -32,6 +32,7 @@ TEST_CASE("empty file gives the built-in defaults") {
   const auto d = cfear::daemon::default_config();
   CHECK(c.radar.port == 6317);
   CHECK(c.radar.silence_timeout_ms == 1000);
+  CHECK(c.radar.receive_batch_bytes == 65536);
   CHECK(c.estimator.preset == "cfeard");
   CHECK(c.gpio.enabled == false);
   CHECK(c.realtime.priority == 0);
@@ -100,6 +101,10 @@ TEST_CASE("errors name the key and the line") {
     const auto e = error_of("[radar]\nport = 70000\n");
     CHECK_THAT(e, Catch::Contains("test.toml:2") && Catch::Contains("radar.port") && Catch::Contains("out of range"));
   }
+  SECTION("receive batch beyond 1 MiB") {
+    CHECK_THAT(error_of("[radar]\nreceive_batch_bytes = 2000000\n"),
+               Catch::Contains("radar.receive_batch_bytes") && Catch::Contains("out of range"));
+  }
   SECTION("negative into unsigned") {
     CHECK_THAT(error_of("[capacity]\nmax_bins = -5\n"), Catch::Contains("capacity.max_bins"));
   }
@@ -159,6 +164,7 @@ TEST_CASE("config/cfeard.toml documents every key and loads to the built-in defa
   CHECK(c.radar.capture == d.radar.capture);
   CHECK(c.radar.capture_speed == d.radar.capture_speed);
   CHECK(c.radar.exit_at_end == d.radar.exit_at_end);
+  CHECK(c.radar.receive_batch_bytes == d.radar.receive_batch_bytes);
   CHECK(c.capacity.max_bins == d.capacity.max_bins);
   CHECK(c.budget.budget_ms == d.budget.budget_ms);
   CHECK(c.assembly.max_missing_share == d.assembly.max_missing_share);

@@ -23,12 +23,7 @@ std::int64_t now_ms() {
       .count();
 }
 
-void tune_socket(int fd, std::size_t receive_buffer) {
-  // Before connect(), so the window scale offered in the SYN fits the buffer.
-  if (receive_buffer > 0) {
-    const int bytes = static_cast<int>(std::min<std::size_t>(receive_buffer, 1U << 30));
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes);
-  }
+void tune_socket(int fd) {
   const int one = 1;
   // Small command messages must not wait for Nagle; a dead peer is noticed by keep-alive.
   ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
@@ -77,7 +72,7 @@ std::string TcpClient::connect(const std::string& host, std::uint16_t port, std:
       last_error = "socket: " + std::string(std::strerror(errno));
       continue;
     }
-    tune_socket(fd, receive_buffer_);
+    tune_socket(fd);
     int rc = ::connect(fd, ai->ai_addr, ai->ai_addrlen);
     if (rc < 0 && errno != EINPROGRESS) {
       last_error = "connect " + where + ": " + std::strerror(errno);

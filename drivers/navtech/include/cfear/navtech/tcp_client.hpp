@@ -36,10 +36,6 @@ class TcpClient {
   // waits longer than the timeout). 1 (the default, reset on connect) = wake on every byte.
   // Calls that do not change the value make no system call. False if the socket refused it.
   bool set_wake_threshold(std::size_t bytes) noexcept;
-  // Kernel receive buffer (SO_RCVBUF) for the next connect; 0 (default) = autotuned. A
-  // reader that waits for large batches needs a window well above its threshold, or the
-  // sender stalls just short of it.
-  void set_receive_buffer(std::size_t bytes) noexcept { receive_buffer_ = bytes; }
   std::size_t wake_threshold() const noexcept { return wake_threshold_; }
 
   // Sends all bytes (one message per call) within timeout_ms.
@@ -53,7 +49,6 @@ class TcpClient {
   std::string error_;
   std::uint64_t bytes_received_ = 0;
   std::size_t wake_threshold_ = 1;
-  std::size_t receive_buffer_ = 0;
 };
 
 }  // namespace cfear::navtech
