@@ -226,7 +226,7 @@ DaemonConfig parse_config(std::string_view text, std::string_view source) {
     r.uint("silence_timeout_ms", c.radar.silence_timeout_ms, 10, 600000);
     r.uint("reconnect_min_ms", c.radar.reconnect_min_ms, 1, 600000);
     r.uint("reconnect_max_ms", c.radar.reconnect_max_ms, 1, 3600000);
-    r.uint("receive_batch_bytes", c.radar.receive_batch_bytes, 0, 1U << 20);
+    r.uint("receive_batch_bytes", c.radar.receive_batch_bytes, 0, 16U << 20);
     r.finish();
     if (c.radar.address.empty()) throw ConfigError(std::string(source) + ": radar.address: must not be empty");
     if (c.radar.from_capture() && c.radar.capture.empty())

@@ -11,11 +11,11 @@ namespace cfear::daemon {
 
 namespace nt = cfear::navtech;
 
-nt::StreamDecoder::Limits rx_decoder_limits() {
+nt::StreamDecoder::Limits rx_decoder_limits(std::size_t read_bytes) {
   nt::StreamDecoder::Limits l = nt::StreamDecoder::Limits::client();
   l.max_bins = 65535;
   l.max_payload_bytes = 2 * 65535 + 64;
-  l.read_slack = 65536;
+  l.read_slack = read_bytes > 65536 ? read_bytes : 65536;
   return l;
 }
 

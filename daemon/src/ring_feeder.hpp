@@ -67,7 +67,8 @@ class RingFeeder {
 };
 
 // Decoder limits of the rx thread: decode whatever the radar sends; capacities are checked by
-// the feeder, with clear messages.
-navtech::StreamDecoder::Limits rx_decoder_limits();
+// the feeder, with clear messages. `read_bytes`: room for one receive (at least 64 KiB), so a
+// batch of radar.receive_batch_bytes is taken in one read and nothing stays queued behind it.
+navtech::StreamDecoder::Limits rx_decoder_limits(std::size_t read_bytes = 65536);
 
 }  // namespace cfear::daemon

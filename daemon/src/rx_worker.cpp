@@ -29,7 +29,10 @@ constexpr int kWakeSlackMs = 2;   // how far past its expected arrival a batch m
 class RxWorker final : public Worker {
  public:
   explicit RxWorker(Shared& s)
-      : s_(s), cfg_(s.config.radar), decoder_(rx_decoder_limits()), feeder_(s, RingFeeder::WhenFull::Drop) {}
+      : s_(s),
+        cfg_(s.config.radar),
+        decoder_(rx_decoder_limits(s.config.radar.receive_batch_bytes)),
+        feeder_(s, RingFeeder::WhenFull::Drop) {}
 
   void run() override {
     std::uint32_t backoff = cfg_.reconnect_min_ms;

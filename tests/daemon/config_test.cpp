@@ -32,7 +32,7 @@ TEST_CASE("empty file gives the built-in defaults") {
   const auto d = cfear::daemon::default_config();
   CHECK(c.radar.port == 6317);
   CHECK(c.radar.silence_timeout_ms == 1000);
-  CHECK(c.radar.receive_batch_bytes == 65536);
+  CHECK(c.radar.receive_batch_bytes == 1048576);
   CHECK(c.estimator.preset == "cfeard");
   CHECK(c.gpio.enabled == false);
   CHECK(c.realtime.priority == 0);
@@ -101,8 +101,8 @@ TEST_CASE("errors name the key and the line") {
     const auto e = error_of("[radar]\nport = 70000\n");
     CHECK_THAT(e, Catch::Contains("test.toml:2") && Catch::Contains("radar.port") && Catch::Contains("out of range"));
   }
-  SECTION("receive batch beyond 1 MiB") {
-    CHECK_THAT(error_of("[radar]\nreceive_batch_bytes = 2000000\n"),
+  SECTION("receive batch beyond 16 MiB") {
+    CHECK_THAT(error_of("[radar]\nreceive_batch_bytes = 20000000\n"),
                Catch::Contains("radar.receive_batch_bytes") && Catch::Contains("out of range"));
   }
   SECTION("negative into unsigned") {

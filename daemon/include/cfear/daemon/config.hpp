@@ -25,7 +25,7 @@ struct RadarConfig {
   std::uint32_t reconnect_max_ms = 5000;    // back-off cap
   // rx wakes once this many bytes are queued (or the rotation's last packet is in); 0 = on
   // every packet
-  std::uint32_t receive_batch_bytes = 65536;
+  std::uint32_t receive_batch_bytes = 1U << 20;
 
   bool from_capture() const noexcept { return source == "capture"; }
   // capture_speed 0: nothing may be dropped for being late (rx waits for ring space).
