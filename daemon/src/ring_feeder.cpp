@@ -33,7 +33,12 @@ RingFeeder::Drained RingFeeder::drain(nt::StreamDecoder& decoder, std::int64_t r
     switch (m.header.message_type()) {
       case nt::MessageType::Configuration: d.configured = on_configuration(m.configuration) || d.configured; break;
       case nt::MessageType::FftData:
-      case nt::MessageType::HighPrecisionFftData: d.pushed = on_fft(m.fft, recv_ns, recv_wall_ns) || d.pushed; break;
+      case nt::MessageType::HighPrecisionFftData:
+        if (on_fft(m.fft, recv_ns, recv_wall_ns)) {
+          d.pushed = true;
+          ++d.azimuths;
+        }
+        break;
       default: break;  // keep-alive and anything else: only proves the radar is alive
     }
   }

@@ -20,6 +20,7 @@ class RingFeeder {
   enum class WhenFull { Drop, Wait };
   struct Drained {
     bool pushed = false;      // FFT data reached the ring
+    std::uint32_t azimuths = 0;  // FFT packets that reached the ring
     bool configured = false;  // a configuration was accepted (TCP: send start-FFT now)
   };
 

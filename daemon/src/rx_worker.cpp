@@ -25,6 +25,7 @@ namespace {
 namespace nt = cfear::navtech;
 constexpr int kPollSliceMs = 50;  // bounds stop latency and heartbeat spacing
 constexpr int kWakeSlackMs = 2;   // how far past its expected arrival a batch may be waited for
+constexpr std::uint32_t kAssembleEarlyAzimuths = 32;
 
 class RxWorker final : public Worker {
  public:
@@ -109,6 +110,9 @@ class RxWorker final : public Worker {
       last_bytes = now;
       const RingFeeder::Drained d = feeder_.drain(decoder_, now, wall_ns());
       streamed = d.pushed || streamed;
+      // A large batch: let the odometry thread assemble it now, so that at the rotation's end
+      // only the last batch is left to copy before the estimator starts.
+      if (d.azimuths >= kAssembleEarlyAzimuths) s_.azimuths_bell.ring();
       if (d.configured) start_streaming();
       if (!client_.is_open()) break;
     }
