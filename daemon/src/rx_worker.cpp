@@ -33,7 +33,8 @@ class RxWorker final : public Worker {
       : s_(s),
         cfg_(s.config.radar),
         decoder_(rx_decoder_limits(s.config.radar.receive_batch_bytes)),
-        feeder_(s, RingFeeder::WhenFull::Drop) {}
+        feeder_(s, RingFeeder::WhenFull::Drop),
+        batch_slice_ms_(static_cast<int>(idle_wait_ns(s.config) / 1'000'000)) {}
 
   void run() override {
     std::uint32_t backoff = cfg_.reconnect_min_ms;
@@ -138,7 +139,7 @@ class RxWorker final : public Worker {
     const assembly::Geometry& g = feeder_.geometry();
     const double packets_per_s = g.azimuths * (g.rotation_hz > 0.1 ? g.rotation_hz : 4.0);
     const double ms = std::ceil(static_cast<double>(want) / static_cast<double>(message)) * 1000.0 / packets_per_s;
-    return std::min(kPollSliceMs, static_cast<int>(std::ceil(ms)) + kWakeSlackMs);
+    return std::min(batch_slice_ms_, static_cast<int>(std::ceil(ms)) + kWakeSlackMs);
   }
 
   // A configuration was accepted: ask the radar for FFT data.
@@ -158,6 +159,9 @@ class RxWorker final : public Worker {
   nt::StreamDecoder decoder_;
   nt::TcpClient client_;
   RingFeeder feeder_;
+  // While batching, the longest receive wait: as long as the heartbeat allows (the bytes of a
+  // rotation's middle are not urgent), the rotation's end is still taken at once.
+  int batch_slice_ms_;
 };
 
 }  // namespace
