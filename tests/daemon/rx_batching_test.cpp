@@ -2,6 +2,7 @@
 // complete the rotation (or a batch) are queued, so these tests check that no byte is held
 // longer than it should be. Each rotation's last packet is followed by silence (no keep-alive,
 // no next rotation), so nothing but a correct wake-up threshold or its timeout can deliver it.
+// (The test config's stall_timeout_ms = 5000 makes rx's longest receive wait 100 ms.)
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -67,6 +68,9 @@ TEST_CASE("rx batching: a message split across reads is decoded and the rotation
         ++sent;
       }
       delay_ms[k] = wait_counted(daemon.load(), sent);
+      // Sent as fast as possible: let the estimator (slow under sanitizers) keep up, so that
+      // no rotation is dropped as stale.
+      wait_for([&] { return daemon.load()->counters().scans_seen() >= k + 1; }, 10000);
     }
     r.linger();
   });
@@ -77,15 +81,15 @@ TEST_CASE("rx batching: a message split across reads is decoded and the rotation
   CHECK(d.counters().azimuths_received.load() == kRotations * w.azimuths);
   CHECK(d.counters().messages_rejected.load() == 0);
   CHECK(d.counters().garbage_bytes.load() == 0);
-  // Every rotation was complete, so each one became a scan (the last may wait for the
-  // assembler to see the rotation end).
-  CHECK(wait_for([&] { return d.counters().processed.load() >= kRotations - 1; }, 10000));
-  CHECK(d.counters().dropped_incomplete.load() == 0);
+  // Every rotation was complete and decoded whole, so each one became a scan.
+  CHECK(wait_for([&] { return d.counters().processed.load() == kRotations; }, 10000));
+  CHECK(d.counters().dropped() == 0);
   for (std::uint32_t k = 0; k < kRotations; ++k) {
     INFO("rotation " << k << ": last packet counted after " << delay_ms[k].load() << " ms");
     // Exact threshold: woken by the last byte. Off by a single byte, the receive would wait
-    // for its timeout instead (up to 50 ms).
-    CHECK(delay_ms[k] < 20.0);
+    // for its timeout instead (the 100 ms receive slice here). The bound leaves room for a
+    // loaded machine and sanitizers.
+    CHECK(delay_ms[k] < 40.0);
   }
 }
 
@@ -124,9 +128,9 @@ TEST_CASE("rx batching: azimuths missing at a rotation's end do not hold its las
   for (std::uint32_t k = 0; k < kRotations; ++k) {
     INFO("rotation " << k << ": last packet counted after " << delay_ms[k].load() << " ms");
     // The receive timeout is the rotation's expected end plus 2 ms, so the last packet waits
-    // for the 5 missing ones (3 ms) plus 2 ms; the plain 50 ms receive slice would hold it
-    // up to 50 ms.
-    CHECK(delay_ms[k] < 20.0);
+    // for the 5 missing ones (3 ms) plus 2 ms; the plain receive slice (100 ms here) would
+    // hold it anywhere up to 100 ms.
+    CHECK(delay_ms[k] < 40.0);
   }
 }
 
