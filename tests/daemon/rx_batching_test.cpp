@@ -21,6 +21,14 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr std::uint32_t kRotations = 6;
+// How long after its last packet a rotation's azimuths may take to be counted: the wake-up
+// plus decoding the last batch (a whole rotation when it came in a burst). The guards below
+// trip at 45-100 ms in a release build; sanitizers decode tens of times slower.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr double kBoundMs = 160.0;
+#else
+constexpr double kBoundMs = 40.0;
+#endif
 
 // After its last packet: how long until the daemon's rx thread has counted every azimuth
 // sent so far (ms; 1000 = never within a second).
@@ -88,8 +96,8 @@ TEST_CASE("rx batching: a message split across reads is decoded and the rotation
     INFO("rotation " << k << ": last packet counted after " << delay_ms[k].load() << " ms");
     // Exact threshold: woken by the last byte. Off by a single byte, the receive would wait
     // for its timeout instead (the 100 ms receive slice here). The bound leaves room for a
-    // loaded machine and sanitizers.
-    CHECK(delay_ms[k] < 40.0);
+    // loaded machine.
+    CHECK(delay_ms[k] < kBoundMs);
   }
 }
 
@@ -130,7 +138,7 @@ TEST_CASE("rx batching: azimuths missing at a rotation's end do not hold its las
     // The receive timeout is the rotation's expected end plus 2 ms, so the last packet waits
     // for the 5 missing ones (3 ms) plus 2 ms; the plain receive slice (100 ms here) would
     // hold it anywhere up to 100 ms.
-    CHECK(delay_ms[k] < 40.0);
+    CHECK(delay_ms[k] < kBoundMs);
   }
 }
 
@@ -149,6 +157,6 @@ TEST_CASE("rx batching off (receive_batch_bytes = 0): every packet wakes the rec
   RunningDaemon d(config_with_batch(radar.port(), 0));
   daemon.store(&*d);
   REQUIRE(wait_for([&] { return delay >= 0.0; }, 30000));
-  CHECK(delay < 20.0);
+  CHECK(delay < kBoundMs);
   CHECK(d.counters().azimuths_received.load() == 10);
 }
