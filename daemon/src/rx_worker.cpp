@@ -4,11 +4,11 @@
 //
 // Receive batching: a radar sends one packet per azimuth (1600 a second for a CTS350-X), and
 // waking for each one costs far more than moving its bytes. So the socket's wake-up threshold
-// is set to the bytes that complete the current rotation, at most radar.receive_batch_bytes:
-// the thread wakes a few dozen times per rotation, and exactly when the rotation's last
-// packet is in (the scan is not delayed). If those bytes never come (azimuths missing, the
-// radar stopped) the receive times out shortly after the rotation should have ended and takes
-// what is queued.
+// is set to the bytes that complete the current rotation, at most radar.receive_batch_bytes,
+// and the receive waits up to the heartbeat's idle wait (100 ms by default): the thread wakes
+// a few times per rotation, and exactly when the rotation's last packet is in (the scan is
+// not delayed). If those bytes never come (azimuths missing, the radar stopped) the receive
+// times out shortly after the rotation should have ended and takes what is queued.
 #include <algorithm>
 #include <cmath>
 #include <string>
