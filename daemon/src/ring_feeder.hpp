@@ -20,6 +20,7 @@ class RingFeeder {
   enum class WhenFull { Drop, Wait };
   struct Drained {
     bool pushed = false;      // FFT data reached the ring
+    std::uint32_t azimuths = 0;  // FFT packets that reached the ring
     bool configured = false;  // a configuration was accepted (TCP: send start-FFT now)
   };
 
@@ -31,6 +32,14 @@ class RingFeeder {
   // Handles every complete message in the decoder. `recv_ns`: monotonic arrival of the bytes;
   // `recv_wall_ns`: the stamp for FFT packets that carry none.
   Drained drain(navtech::StreamDecoder& decoder, std::int64_t recv_ns, std::int64_t recv_wall_ns);
+
+  // Where the stream is in the current rotation, for the rx thread's wake-up threshold: FFT
+  // packets still to come up to and including the rotation's last index (a whole rotation
+  // when that index was the last one seen; 0 before a configuration or the first packet),
+  // and the size of the last FFT message.
+  std::uint32_t azimuths_to_rotation_end() const noexcept;
+  std::size_t fft_message_bytes() const noexcept { return fft_message_bytes_; }
+  const assembly::Geometry& geometry() const noexcept { return geometry_; }
 
   void push_marker(AzimuthSlot::Kind kind, const assembly::Geometry& g = {});
   bool flush_marker();  // false while a marker is still pending (ring full)
@@ -51,13 +60,16 @@ class RingFeeder {
   std::uint32_t dropped_pending_ = 0;
   std::uint32_t seen_in_rotation_ = 0, pushed_in_rotation_ = 0, last_index_ = 0;
   bool end_rotation_after_ = false;
+  bool seen_any_ = false;  // an FFT packet since the configuration
+  std::size_t fft_message_bytes_ = 0;
   bool has_pending_marker_ = false;
   AzimuthSlot::Kind pending_marker_ = AzimuthSlot::Kind::Disconnected;
   assembly::Geometry pending_geometry_;
 };
 
 // Decoder limits of the rx thread: decode whatever the radar sends; capacities are checked by
-// the feeder, with clear messages.
-navtech::StreamDecoder::Limits rx_decoder_limits();
+// the feeder, with clear messages. `read_bytes`: room for one receive (at least 64 KiB), so a
+// batch of radar.receive_batch_bytes is taken in one read and nothing stays queued behind it.
+navtech::StreamDecoder::Limits rx_decoder_limits(std::size_t read_bytes = 65536);
 
 }  // namespace cfear::daemon
