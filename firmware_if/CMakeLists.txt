@@ -6,6 +6,9 @@ add_library(cfear_firmware_if
   src/navtech/messages.cpp
   src/navtech/encode.cpp
   src/navtech/stream_decoder.cpp
+  src/navtech/configuration_data.cpp
+  src/navtech/health.cpp
+  src/protobuf/wire.cpp
   src/can/crc8.cpp
   src/can/frame.cpp
   src/can/messages.cpp

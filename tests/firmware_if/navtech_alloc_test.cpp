@@ -1,4 +1,4 @@
-// The stream decoder and the CAN codec allocate only at construction: every heap allocation
+// The stream decoder, the protobuf decoders and the CAN codec allocate only at construction: every heap allocation
 // in the measured loops is counted.
 #include <catch2/catch.hpp>
 
@@ -12,7 +12,10 @@
 #include "cfear/can/packer.hpp"
 #include "cfear/navtech/encode.hpp"
 #include "cfear/navtech/stream_decoder.hpp"
+#include "cfear/navtech/configuration_data.hpp"
+#include "cfear/navtech/health.hpp"
 #include "golden.hpp"
+#include "golden_pb.hpp"
 
 // Under ASan the sanitizer's own allocator hook sees every allocation (replacing operator new
 // would clash with its new/delete pairing checks); otherwise the global operator new is replaced.
@@ -100,6 +103,22 @@ TEST_CASE("the CAN packer and consumer never allocate") {
   }
   CHECK(g_allocations.load() == before);
   CHECK(sets == 100);
+}
+
+TEST_CASE("decoding the ConfigurationData and Health protobufs never allocates") {
+  int decoded = 0;
+  const long before = g_allocations.load();
+  for (int i = 0; i < 100; ++i) {
+    ConfigurationData d;
+    if (decode_configuration_data(golden::kConfigurationDataPb, d) == cfear::protobuf::Error::None) ++decoded;
+    ConfigurationData shuffled;
+    if (decode_configuration_data(golden::kConfigurationDataPbShuffled, shuffled) == cfear::protobuf::Error::None)
+      ++decoded;
+    Health h;
+    if (decode_health(golden::kHealthPb, h) == cfear::protobuf::Error::None && summarize(h).hottest_c) ++decoded;
+  }
+  CHECK(g_allocations.load() == before);
+  CHECK(decoded == 300);
 }
 
 TEST_CASE("the allocation counter itself works") {

@@ -1,4 +1,5 @@
-# libFuzzer targets (clang only): the Navtech stream decoder and the CAN consumer decoder.
+# libFuzzer targets (clang only): the Navtech stream decoder, the CAN consumer decoder and the
+# ConfigurationData / Health protobuf decoders.
 # Each ctest entry (label fuzz) runs a target for a bounded time from a seed corpus generated
 # from the golden vectors; a crash, hang, sanitizer report or heap allocation on the decode
 # path fails it.
@@ -27,7 +28,7 @@ if(CFEAR_FUZZ)
   add_test(NAME fuzz_seeds COMMAND fuzz_seeds ${_corpus}/seeds)
   set_tests_properties(fuzz_seeds PROPERTIES LABELS fuzz FIXTURES_SETUP cfear_fuzz_seeds)
 
-  foreach(target navtech_stream can_consumer)
+  foreach(target navtech_stream can_consumer configuration_data health)
     set(exe fuzz_${target})
     add_executable(${exe} ${target}_fuzz.cpp)
     target_link_libraries(${exe} PRIVATE cfear_firmware_if_fuzzcov)
@@ -37,8 +38,10 @@ if(CFEAR_FUZZ)
     add_dependencies(tests-fuzz ${exe})
     if(target STREQUAL "navtech_stream")
       set(_seed_dir ${_corpus}/seeds/navtech)
-    else()
+    elseif(target STREQUAL "can_consumer")
       set(_seed_dir ${_corpus}/seeds/can)
+    else()
+      set(_seed_dir ${_corpus}/seeds/${target})
     endif()
     # New inputs go to a scratch corpus; the seeds are read-only input. -timeout flags hangs,
     # -rss_limit_mb runaway memory, -error_exitcode makes any finding fail the test.
@@ -52,5 +55,6 @@ if(CFEAR_FUZZ)
                          FIXTURES_REQUIRED cfear_fuzz_seeds)
   endforeach()
   # libFuzzer needs the scratch corpus directories to exist.
-  file(MAKE_DIRECTORY ${_corpus}/navtech_stream ${_corpus}/can_consumer)
+  file(MAKE_DIRECTORY ${_corpus}/navtech_stream ${_corpus}/can_consumer ${_corpus}/configuration_data
+       ${_corpus}/health)
 endif()

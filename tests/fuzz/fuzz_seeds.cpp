@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "cfear/can/packer.hpp"
 #include "cfear/navtech/encode.hpp"
 #include "firmware_if/golden.hpp"
+#include "firmware_if/golden_pb.hpp"
 
 namespace golden = cfear::test::golden;
 using Bytes = std::vector<std::uint8_t>;
@@ -107,6 +109,18 @@ std::vector<Bytes> can_seeds() {
 }
 }  // namespace
 
+// The golden protobuf payloads, and each with one byte flipped in its middle.
+std::vector<Bytes> protobuf_seeds(std::initializer_list<Bytes> goldens) {
+  std::vector<Bytes> seeds;
+  for (const Bytes& g : goldens) {
+    seeds.push_back(g);
+    Bytes flipped = g;
+    flipped[flipped.size() / 2] ^= 0x40;
+    seeds.push_back(flipped);
+  }
+  return seeds;
+}
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: fuzz_seeds <output dir>\n");
@@ -114,7 +128,12 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path root = argv[1];
   int written = 0;
-  for (const auto& [name, seeds] : {std::pair{"navtech", navtech_seeds()}, std::pair{"can", can_seeds()}}) {
+  const auto pb_config = protobuf_seeds({Bytes(golden::kConfigurationDataPb.begin(), golden::kConfigurationDataPb.end()),
+                                         Bytes(golden::kConfigurationDataPbShuffled.begin(),
+                                               golden::kConfigurationDataPbShuffled.end())});
+  const auto pb_health = protobuf_seeds({Bytes(golden::kHealthPb.begin(), golden::kHealthPb.end())});
+  for (const auto& [name, seeds] : {std::pair{"navtech", navtech_seeds()}, std::pair{"can", can_seeds()},
+                                    std::pair{"configuration_data", pb_config}, std::pair{"health", pb_health}}) {
     std::filesystem::create_directories(root / name);
     for (std::size_t i = 0; i < seeds.size(); ++i) {
       if (!write(root / name / ("seed-" + std::to_string(i) + ".bin"), seeds[i])) {

@@ -1,0 +1,196 @@
+#include "cfear/navtech/configuration_data.hpp"
+
+#include <cmath>
+
+#include "pb_fields.hpp"
+
+namespace cfear::navtech {
+
+using protobuf::Error;
+using protobuf::Field;
+using protobuf::Reader;
+using protobuf::WireType;
+using protobuf::Writer;
+
+namespace {
+
+Error decode_model(std::span<const std::uint8_t> bytes, RadarModel& m, std::uint32_t& skipped) {
+  Reader r(bytes);
+  Field f;
+  while (!r.done()) {
+    if (const Error e = r.next(f); e != Error::None) return e;
+    bool ok = false;
+    switch (f.number) {
+      case 1: ok = pb::set(f, m.id); break;
+      case 2: ok = pb::set(f, m.name); break;
+      case 3: ok = pb::set(f, m.unique_id); break;
+      case 4: ok = pb::set(f, m.range_in_metres); break;
+      case 5: ok = pb::set(f, m.profile_id); break;
+      default: break;
+    }
+    if (!ok) ++skipped;
+  }
+  return Error::None;
+}
+
+Error decode_versions(std::span<const std::uint8_t> bytes, SoftwareVersions& v, std::uint32_t& skipped) {
+  Reader r(bytes);
+  Field f;
+  while (!r.done()) {
+    if (const Error e = r.next(f); e != Error::None) return e;
+    bool ok = false;
+    switch (f.number) {
+      case 1: ok = pb::set(f, v.os); break;
+      case 2: ok = pb::set(f, v.firmware); break;
+      case 3: ok = pb::set(f, v.ui); break;
+      case 4: ok = pb::set(f, v.onboard_os); break;
+      case 5: ok = pb::set(f, v.onboard_firmware); break;
+      case 6: ok = pb::set(f, v.radar_fpga); break;
+      case 7: ok = pb::set(f, v.analogue_board_fpga); break;
+      case 8: ok = pb::set(f, v.digital_board_fpga); break;
+      default: break;
+    }
+    if (!ok) ++skipped;
+  }
+  return Error::None;
+}
+
+// radarfeatures: a flag set. Accepts one varint, repeats (OR-ed) and the packed form.
+bool merge_features(const Field& f, std::optional<std::uint32_t>& flags, Error& error) {
+  if (f.wire == WireType::Varint) {
+    flags = flags.value_or(0) | f.as_uint32();
+    return true;
+  }
+  if (f.wire != WireType::LengthDelimited) return false;
+  auto rest = f.bytes;
+  std::uint32_t acc = flags.value_or(0);
+  while (!rest.empty()) {
+    std::uint64_t v = 0;
+    const std::size_t n = protobuf::read_varint(rest, v);
+    if (n == 0) {
+      error = Error::TruncatedVarint;
+      return true;
+    }
+    if (n > protobuf::kMaxVarintSize) {
+      error = Error::VarintOverflow;
+      return true;
+    }
+    acc |= static_cast<std::uint32_t>(v);
+    rest = rest.subspan(n);
+  }
+  flags = acc;
+  return true;
+}
+
+void encode_body(Writer& w, const ConfigurationData& d) {
+  if (d.model) {
+    const RadarModel& m = *d.model;
+    w.field_message(1, [&m](Writer& b) {
+      pb::put(b, 1, m.id);
+      pb::put(b, 2, m.name);
+      pb::put(b, 3, m.unique_id);
+      pb::put(b, 4, m.range_in_metres);
+      pb::put(b, 5, m.profile_id);
+    });
+  }
+  pb::put(w, 2, d.mac_address);
+  if (d.software_versions) {
+    const SoftwareVersions& v = *d.software_versions;
+    w.field_message(3, [&v](Writer& b) {
+      pb::put(b, 1, v.os);
+      pb::put(b, 2, v.firmware);
+      pb::put(b, 3, v.ui);
+      pb::put(b, 4, v.onboard_os);
+      pb::put(b, 5, v.onboard_firmware);
+      pb::put(b, 6, v.radar_fpga);
+      pb::put(b, 7, v.analogue_board_fpga);
+      pb::put(b, 8, v.digital_board_fpga);
+    });
+  }
+  pb::put(w, 4, d.nvram_contents);
+  pb::put(w, 5, d.range_resolution_hz);
+  pb::put(w, 6, d.module_serial_number);
+  pb::put(w, 7, d.auto_tune_value);
+  pb::put(w, 8, d.radar_unique_id);
+  pb::put(w, 9, d.data_width);
+  pb::put(w, 10, d.range_resolution_metres);
+  pb::put(w, 11, d.radar_features);
+  pb::put(w, 12, d.staring_mode);
+  pb::put(w, 13, d.onboard_mac_address);
+}
+
+}  // namespace
+
+Error decode_configuration_data(std::span<const std::uint8_t> bytes, ConfigurationData& d) noexcept {
+  Reader r(bytes);
+  Field f;
+  while (!r.done()) {
+    if (const Error e = r.next(f); e != Error::None) return e;
+    bool ok = true;
+    Error nested = Error::None;
+    bool skipped = false;
+    switch (f.number) {
+      case 1:
+        nested = pb::set_nested(f, d.model, skipped, [&d](auto b, RadarModel& m) {
+          return decode_model(b, m, d.skipped_fields);
+        });
+        break;
+      case 2: ok = pb::set(f, d.mac_address); break;
+      case 3:
+        nested = pb::set_nested(f, d.software_versions, skipped, [&d](auto b, SoftwareVersions& v) {
+          return decode_versions(b, v, d.skipped_fields);
+        });
+        break;
+      case 4: ok = pb::set(f, d.nvram_contents); break;
+      case 5: ok = pb::set(f, d.range_resolution_hz); break;
+      case 6: ok = pb::set(f, d.module_serial_number); break;
+      case 7: ok = pb::set(f, d.auto_tune_value); break;
+      case 8: ok = pb::set(f, d.radar_unique_id); break;
+      case 9: ok = pb::set(f, d.data_width); break;
+      case 10: ok = pb::set(f, d.range_resolution_metres); break;
+      case 11: ok = merge_features(f, d.radar_features, nested); break;
+      case 12: ok = pb::set(f, d.staring_mode); break;
+      case 13: ok = pb::set(f, d.onboard_mac_address); break;
+      default: ok = false; break;
+    }
+    if (nested != Error::None) return nested;
+    if (!ok || skipped) ++d.skipped_fields;
+  }
+  return Error::None;
+}
+
+std::size_t configuration_data_size(const ConfigurationData& data) noexcept {
+  Writer counter;
+  encode_body(counter, data);
+  return counter.size();
+}
+
+std::size_t encode_configuration_data(std::span<std::uint8_t> out, const ConfigurationData& data) noexcept {
+  return pb::write_into(out, [&data](Writer& w) { encode_body(w, data); });
+}
+
+const char* to_string(BinSizeSource source) noexcept {
+  switch (source) {
+    case BinSizeSource::FixedBytes: return "configuration bin_size (0.1 mm steps)";
+    case BinSizeSource::Protobuf: return "ConfigurationData.rangeresolutionmetres";
+  }
+  return "unknown";
+}
+
+BinSize resolve_bin_size(const Configuration& fixed, const ConfigurationData* data) noexcept {
+  BinSize out;
+  out.metres = fixed.range_resolution_m();
+  if (data == nullptr || !data->range_resolution_metres) return out;
+  const float pb = *data->range_resolution_metres;
+  if (!std::isfinite(pb) || !(pb > 0.0F)) return out;
+  const double exact = static_cast<double>(pb);
+  // bin_size is the exact value rounded to 0.1 mm: they agree within half a step. The float
+  // carries ~7 significant digits; 1e-3 of a step covers its error at any sane bin size.
+  constexpr double kStep = 1e-4;
+  out.disagrees = std::abs(exact - out.metres) > 0.5 * kStep * (1.0 + 1e-3);
+  out.metres = exact;
+  out.source = BinSizeSource::Protobuf;
+  return out;
+}
+
+}  // namespace cfear::navtech
