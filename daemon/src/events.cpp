@@ -36,7 +36,8 @@ namespace {
 // Events that are always logged (state changes a user must see) vs. repeatable warnings.
 bool always(EventKind k) {
   return k == EventKind::Connected || k == EventKind::ConfigAccepted || k == EventKind::ConfigRejected ||
-         k == EventKind::SweepReset || k == EventKind::CaptureEnded || k == EventKind::CaptureFailed;
+         k == EventKind::SweepReset || k == EventKind::CaptureEnded || k == EventKind::CaptureFailed ||
+         k == EventKind::RadarIdentity;
 }
 
 void log_one(spdlog::logger& log, const Event& e, std::uint64_t suppressed) {
@@ -77,6 +78,8 @@ void log_one(spdlog::logger& log, const Event& e, std::uint64_t suppressed) {
       log.info("capture: end of the file after {} bytes{}{}", e.a, text[0] != '\0' ? ": " : "", text);
       break;
     case EventKind::CaptureFailed: log.error("capture: {}; input stopped here", text); break;
+    case EventKind::RadarIdentity: log.info("radar: {}", text); break;
+    case EventKind::ConfigProtobufProblem: log.warn("radar: configuration protobuf: {}{}", text, more); break;
     case EventKind::Count: break;
   }
 }

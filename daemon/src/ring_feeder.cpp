@@ -1,10 +1,12 @@
 // Decoded messages -> azimuth ring (rules in ring_feeder.hpp).
 #include "ring_feeder.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
+#include "cfear/navtech/configuration_data.hpp"
 #include "cfear/navtech/encode.hpp"
 
 namespace cfear::daemon {
@@ -66,7 +68,11 @@ bool RingFeeder::on_configuration(const nt::Configuration& c) {
     s_.rx_event(Event::make(EventKind::ConfigRejected, 0, 0, problem));
     return false;  // no start-FFT: the radar stays idle; a new configuration (or reconnect) may fix it
   }
-  const assembly::Geometry g = assembly::Geometry::of(c);
+  const nt::ConfigurationReading reading = nt::read_configuration(c);
+  report_protobuf(c, reading);
+  const assembly::Geometry g = assembly::Geometry::of(c, reading.bin_size);
+  s_.counters.bin_size_pm.store(static_cast<std::uint64_t>(std::llround(g.range_resolution_m * 1e12)));
+  s_.counters.bin_size_from_protobuf.store(reading.bin_size.source == nt::BinSizeSource::Protobuf);
   geometry_ = g;
   configured_ = true;
   seen_in_rotation_ = pushed_in_rotation_ = last_index_ = 0;
@@ -74,10 +80,30 @@ bool RingFeeder::on_configuration(const nt::Configuration& c) {
   bump(s_.counters.configs_accepted);
   push_marker(AzimuthSlot::Kind::Geometry, g);
   char text[120];
-  std::snprintf(text, sizeof text, "%u azimuths, %u bins of %.4f m, encoder %u, %.2f Hz", g.azimuths, g.bins,
-                g.range_resolution_m, g.encoder_size, g.rotation_hz);
+  std::snprintf(text, sizeof text, "%u azimuths, %u bins of %.7g m (%s), encoder %u, %.2f Hz", g.azimuths, g.bins,
+                g.range_resolution_m, nt::to_string(reading.bin_size.source), g.encoder_size, g.rotation_hz);
   s_.rx_event(Event::make(EventKind::ConfigAccepted, 0, 0, text));
   return true;
+}
+
+void RingFeeder::report_protobuf(const nt::Configuration& c, const nt::ConfigurationReading& reading) {
+  char text[120];
+  if (reading.protobuf_error != cfear::protobuf::Error::None) {
+    std::snprintf(text, sizeof text, "%zu bytes not decodable (%s); using the fixed bytes", c.protobuf.size(),
+                  cfear::protobuf::to_string(reading.protobuf_error));
+    s_.rx_event(Event::make(EventKind::ConfigProtobufProblem, 0, 0, text));
+    bump(s_.counters.config_protobuf_problems);
+  } else if (reading.bin_size.disagrees) {
+    std::snprintf(text, sizeof text, "rangeresolutionmetres %.7g m vs bin_size %u (0.1 mm): using the protobuf's",
+                  reading.bin_size.metres, c.bin_size);
+    s_.rx_event(Event::make(EventKind::ConfigProtobufProblem, 0, 0, text));
+    bump(s_.counters.config_protobuf_problems);
+  }
+  if (reading.has_protobuf && !identity_logged_) {
+    nt::describe_radar(reading.data, text);
+    s_.rx_event(Event::make(EventKind::RadarIdentity, 0, 0, text));
+    identity_logged_ = true;
+  }
 }
 
 bool RingFeeder::on_fft(const nt::FftData& fft, std::int64_t recv_ns, std::int64_t recv_wall_ns) {

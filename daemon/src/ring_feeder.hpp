@@ -1,7 +1,9 @@
 #pragma once
 // Decoded Colossus messages -> the rx -> odometry ring. Shared by the rx thread's two inputs
 // (the radar over TCP, a capture file), so both put exactly the same slots in the ring.
-//  - configuration: checked against the capacities, then a Geometry marker;
+//  - configuration: checked against the capacities, then a Geometry marker; the bin size is
+//    the ConfigurationData protobuf's exact one when present (a disagreement with the fixed
+//    bytes is reported, the protobuf wins); the radar's identity is logged once per session;
 //  - FFT data: one azimuth slot; 16-bit data (type 31) is reduced to its top 8 bits, counted
 //    in fft_16bit; a packet without a radar stamp gets the receive time;
 //  - ring full: Drop mode loses the azimuth and the next slot says how many were lost
@@ -10,6 +12,7 @@
 // Markers are never lost: one waits (pending) until the ring has room.
 #include <cstdint>
 
+#include "cfear/navtech/configuration_data.hpp"
 #include "cfear/navtech/stream_decoder.hpp"
 #include "shared.hpp"
 
@@ -26,7 +29,10 @@ class RingFeeder {
   RingFeeder(Shared& shared, WhenFull when_full) : s_(shared), when_full_(when_full) {}
 
   // A new session (connection or file): no geometry until its configuration arrives.
-  void new_session() noexcept { configured_ = false; }
+  void new_session() noexcept {
+    configured_ = false;
+    identity_logged_ = false;
+  }
   void set_when_full(WhenFull when_full) noexcept { when_full_ = when_full; }
   // Handles every complete message in the decoder. `recv_ns`: monotonic arrival of the bytes;
   // `recv_wall_ns`: the stamp for FFT packets that carry none.
@@ -39,6 +45,7 @@ class RingFeeder {
   bool stopping() const noexcept { return s_.stop.load(std::memory_order_relaxed); }
   AzimuthSlot* write_slot();  // nullptr: ring full (Drop) or stopping (Wait)
   bool on_configuration(const navtech::Configuration& c);
+  void report_protobuf(const navtech::Configuration& c, const navtech::ConfigurationReading& reading);
   bool on_fft(const navtech::FftData& fft, std::int64_t recv_ns, std::int64_t recv_wall_ns);
   void track_rotation(std::uint16_t ticks);
   void end_rotation();
@@ -47,6 +54,7 @@ class RingFeeder {
   Shared& s_;
   WhenFull when_full_;
   bool configured_ = false;
+  bool identity_logged_ = false;  // the radar's ConfigurationData was logged this session
   assembly::Geometry geometry_;
   std::uint32_t dropped_pending_ = 0;
   std::uint32_t seen_in_rotation_ = 0, pushed_in_rotation_ = 0, last_index_ = 0;

@@ -16,6 +16,7 @@ struct SynthRadar {
   std::uint16_t bin_size = 438;  // 1e-4 m
   std::int64_t t0_ns = 1'700'000'000'000'000'000;
   double rotation_hz = 4.0;
+  std::vector<std::uint8_t> protobuf;  // ConfigurationData bytes after the fixed configuration
 
   static std::uint8_t bin_value(std::uint32_t rotation, std::uint32_t azimuth, std::uint32_t bin) {
     return static_cast<std::uint8_t>(rotation * 37 + azimuth * 5 + bin);
@@ -36,7 +37,8 @@ struct SynthRadar {
     c.encoder_size = encoder;
     c.rotation_speed_mhz = static_cast<std::uint16_t>(rotation_hz * 1000);
     c.packet_rate = static_cast<std::uint16_t>(azimuths * rotation_hz);
-    std::vector<std::uint8_t> out(navtech::configuration_message_size(0));
+    c.protobuf = protobuf;
+    std::vector<std::uint8_t> out(navtech::configuration_message_size(protobuf.size()));
     out.resize(navtech::encode_configuration(out, c));
     return out;
   }

@@ -7,6 +7,7 @@
 
 #include "cfear/capture/capture_source.hpp"
 #include "cfear/capture/native_writer.hpp"
+#include "cfear/navtech/configuration_data.hpp"
 #include "colossus_stream.hpp"
 #include "pcap_builder.hpp"
 
@@ -246,4 +247,72 @@ TEST_CASE("a bigger configuration mid-capture resizes the scans; oversized packe
   CHECK(src.stats().rotations.duplicates == 0);
   REQUIRE(src.notes().size() == 1);
   CHECK_THAT(src.notes()[0], Catch::Contains("configuration changed mid-capture"));
+}
+
+namespace {
+// A ConfigurationData with the exact CIR204 bin size and a model name.
+std::vector<std::uint8_t> cir204_protobuf(float bin_size_m) {
+  cfear::navtech::ConfigurationData d;
+  d.model.emplace();
+  d.model->name = "CIR204-H";
+  d.module_serial_number = "SN42";
+  d.data_width = 8;
+  d.range_resolution_metres = bin_size_m;
+  std::vector<std::uint8_t> out(cfear::navtech::configuration_data_size(d));
+  out.resize(cfear::navtech::encode_configuration_data(out, d));
+  return out;
+}
+std::vector<OwnedScan> replay_with_protobuf(const SynthRadar& radar, const std::string& name, CaptureSource*& src,
+                                            std::unique_ptr<CaptureSource>& holder) {
+  const auto native = temp_file(name);
+  write_native(native, SynthRadar::concat(radar.messages(2)), 4096);
+  holder = std::make_unique<CaptureSource>(native);
+  src = holder.get();
+  return read_all(*src);
+}
+bool any_note(const CaptureSource& src, const std::string& text) {
+  for (const auto& n : src.notes())
+    if (n.find(text) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("a capture holding the ConfigurationData protobuf replays with its exact bin size and notes the radar") {
+  SynthRadar radar;
+  radar.bin_size = 595;  // 0.0595238 m rounded to 0.1 mm
+  radar.protobuf = cir204_protobuf(0.0595238F);
+  CaptureSource* src = nullptr;
+  std::unique_ptr<CaptureSource> holder;
+  const auto scans = replay_with_protobuf(radar, "pb.cfcap", src, holder);
+  REQUIRE(scans.size() == 2);
+  CHECK(scans[0].range_resolution_m == static_cast<double>(0.0595238F));
+  CHECK(src->sensor().range_resolution_m == static_cast<double>(0.0595238F));
+  CHECK(src->sensor().model == "CIR204-H");
+  CHECK(any_note(*src, "model CIR204-H"));
+  CHECK(any_note(*src, "serial SN42"));
+  CHECK(any_note(*src, "from the protobuf rangeresolutionmetres"));
+  CHECK_FALSE(any_note(*src, "vs bin_size"));
+}
+
+TEST_CASE("a capture whose protobuf disagrees with the fixed bytes is noted, and the protobuf wins") {
+  SynthRadar radar;  // bin_size 438
+  radar.protobuf = cir204_protobuf(0.0595238F);
+  CaptureSource* src = nullptr;
+  std::unique_ptr<CaptureSource> holder;
+  const auto scans = replay_with_protobuf(radar, "pb-disagree.cfcap", src, holder);
+  REQUIRE(scans.size() == 2);
+  CHECK(scans[1].range_resolution_m == static_cast<double>(0.0595238F));
+  CHECK(any_note(*src, "vs bin_size 438"));
+}
+
+TEST_CASE("a capture with an undecodable protobuf uses the fixed bytes and says why") {
+  SynthRadar radar;
+  radar.protobuf = {0x0A, 0x05, 0x08};  // model of 5 bytes, only 1 present
+  CaptureSource* src = nullptr;
+  std::unique_ptr<CaptureSource> holder;
+  const auto scans = replay_with_protobuf(radar, "pb-bad.cfcap", src, holder);
+  REQUIRE(scans.size() == 2);
+  check_scan(radar, scans[0], 0);  // 0.0438 m from the fixed bytes
+  CHECK(any_note(*src, "not decodable"));
+  CHECK(any_note(*src, "runs past the end"));
 }

@@ -347,3 +347,46 @@ TEST_CASE("health summary: nothing known is UNKNOWN; an UNKNOWN field never hide
   h.soc_temperature->value = 30.0F;
   CHECK(summarize(h).hottest_c == 30.0F);
 }
+
+TEST_CASE("read_configuration: a valid protobuf gives the exact bin size; a broken one is reported and ignored") {
+  Configuration c;
+  c.bin_size = 595;
+  const Bytes pb = bytes(golden::kConfigurationDataPb);
+  c.protobuf = pb;
+  ConfigurationReading r = read_configuration(c);
+  CHECK(r.has_protobuf);
+  CHECK(r.bin_size.source == BinSizeSource::Protobuf);
+  CHECK(r.bin_size.metres == static_cast<double>(0.0595238F));
+  const Bytes cut(pb.begin(), pb.begin() + 10);
+  c.protobuf = cut;
+  r = read_configuration(c);
+  CHECK_FALSE(r.has_protobuf);
+  CHECK(r.protobuf_error == Error::LengthBeyondEnd);
+  CHECK(r.bin_size.source == BinSizeSource::FixedBytes);
+  CHECK_FALSE(r.data.model);  // nothing half-decoded leaks out
+  c.protobuf = {};
+  r = read_configuration(c);
+  CHECK_FALSE(r.has_protobuf);
+  CHECK(r.protobuf_error == Error::None);
+}
+
+TEST_CASE("describe_radar names what the radar sent, bounded and printable") {
+  ConfigurationData d;
+  REQUIRE(decode_configuration_data(golden::kConfigurationDataPb, d) == Error::None);
+  std::array<char, 120> line{};
+  describe_radar(d, line);
+  CHECK(std::string(line.data()) ==
+        "model CIR204-H (id 3), serial SN42, unique id U1, firmware 1.2.3, 8-bit data, range 200.0 m");
+  ConfigurationData empty;
+  describe_radar(empty, line);
+  CHECK(std::string(line.data()) == "model not given");
+  const std::string hostile = std::string("A\nB\x01") + std::string(200, 'x');
+  d.module_serial_number = hostile;
+  std::array<char, 40> small{};
+  const std::size_t n = describe_radar(d, small);
+  CHECK(n == small.size() - 1);
+  const std::string got(small.data());
+  CHECK(got.size() == n);
+  CHECK(got.find('\n') == std::string::npos);
+  CHECK(got.find("A?B?") != std::string::npos);
+}

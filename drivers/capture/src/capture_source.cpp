@@ -2,8 +2,10 @@
 #include "cfear/capture/capture_source.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 
+#include "cfear/navtech/configuration_data.hpp"
 #include "cfear/navtech/stream_decoder.hpp"
 
 namespace cfear::capture {
@@ -102,6 +104,33 @@ void CaptureSource::apply_configuration(const datasets::SensorInfo& sensor) {
   collect(assembler_->set_geometry(g));
 }
 
+// What cfeard logs for a configuration (ring_feeder.cpp), as notes: the radar's identity and
+// the bin size's source when they change (captures that hold the protobuf), and any problem
+// with the protobuf.
+void CaptureSource::note_configuration(const nt::Configuration& c, const nt::ConfigurationReading& reading) {
+  char text[160];
+  if (reading.protobuf_error != cfear::protobuf::Error::None) {
+    std::snprintf(text, sizeof text, "configuration protobuf: %zu bytes not decodable (%s); using the fixed bytes",
+                  c.protobuf.size(), cfear::protobuf::to_string(reading.protobuf_error));
+    notes_.emplace_back(text);
+  } else if (reading.bin_size.disagrees) {
+    std::snprintf(text, sizeof text,
+                  "configuration protobuf: rangeresolutionmetres %.7g m vs bin_size %u (0.1 mm): using the protobuf's",
+                  reading.bin_size.metres, c.bin_size);
+    notes_.emplace_back(text);
+  }
+  if (!reading.has_protobuf) return;  // the fixed bytes alone: nothing beyond the geometry to tell
+  nt::describe_radar(reading.data, text);
+  std::string summary = std::string("radar: ") + text + "; ";
+  std::snprintf(text, sizeof text, "bin size %.7g m from the %s", reading.bin_size.metres,
+                nt::to_string(reading.bin_size.source));
+  summary += text;
+  if (summary != last_configuration_note_) {
+    notes_.push_back(summary);
+    last_configuration_note_ = summary;
+  }
+}
+
 CaptureSource::Event CaptureSource::pump() {
   if (ended_) return Event::End;
   const nt::StreamDecoder::Result r = decoder_->next();
@@ -131,7 +160,9 @@ CaptureSource::Event CaptureSource::pump() {
   switch (m.header.message_type()) {
     case nt::MessageType::Configuration: {
       ++stats_.configurations;
-      const assembly::Geometry g = assembly::Geometry::of(m.configuration);
+      const nt::ConfigurationReading reading = nt::read_configuration(m.configuration);
+      note_configuration(m.configuration, reading);
+      const assembly::Geometry g = assembly::Geometry::of(m.configuration, reading.bin_size);
       datasets::SensorInfo s = options_.fallback_sensor;
       s.azimuths = g.azimuths;
       s.bins = g.bins;
@@ -140,6 +171,8 @@ CaptureSource::Event CaptureSource::pump() {
       s.range_offset_m = g.range_offset_m;
       s.rotation_hz = g.rotation_hz;
       if (s.model.empty() || s.model == options_.fallback_sensor.model) s.model = "Navtech (from capture)";
+      if (reading.has_protobuf && reading.data.model && reading.data.model->name && !reading.data.model->name->empty())
+        s.model = std::string(*reading.data.model->name);
       apply_configuration(s);
       return !ready_.empty() ? Event::ScanReady : Event::Configured;
     }

@@ -1,6 +1,8 @@
 #include "cfear/navtech/configuration_data.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "pb_fields.hpp"
 
@@ -171,8 +173,8 @@ std::size_t encode_configuration_data(std::span<std::uint8_t> out, const Configu
 
 const char* to_string(BinSizeSource source) noexcept {
   switch (source) {
-    case BinSizeSource::FixedBytes: return "configuration bin_size (0.1 mm steps)";
-    case BinSizeSource::Protobuf: return "ConfigurationData.rangeresolutionmetres";
+    case BinSizeSource::FixedBytes: return "fixed bytes bin_size, 0.1 mm steps";
+    case BinSizeSource::Protobuf: return "protobuf rangeresolutionmetres";
   }
   return "unknown";
 }
@@ -191,6 +193,84 @@ BinSize resolve_bin_size(const Configuration& fixed, const ConfigurationData* da
   out.metres = exact;
   out.source = BinSizeSource::Protobuf;
   return out;
+}
+
+ConfigurationReading read_configuration(const Configuration& fixed) noexcept {
+  ConfigurationReading r;
+  if (!fixed.protobuf.empty()) {
+    r.protobuf_error = decode_configuration_data(fixed.protobuf, r.data);
+    r.has_protobuf = r.protobuf_error == Error::None;
+    if (!r.has_protobuf) r.data = ConfigurationData{};
+  }
+  r.bin_size = resolve_bin_size(fixed, r.has_protobuf ? &r.data : nullptr);
+  return r;
+}
+
+namespace {
+// Appends to a fixed buffer, always NUL-terminated; drops what does not fit.
+struct Line {
+  std::span<char> out;
+  std::size_t n = 0;
+  void put(char c) {
+    if (n + 1 < out.size()) out[n++] = c;
+  }
+  void text(std::string_view s, std::size_t max = 32) {
+    for (std::size_t i = 0; i < s.size() && i < max; ++i) {
+      const auto c = static_cast<unsigned char>(s[i]);
+      put(c >= 0x20 && c < 0x7F ? static_cast<char>(c) : '?');
+    }
+  }
+  void sep() {
+    if (n > 0) text(", ");
+  }
+};
+}  // namespace
+
+std::size_t describe_radar(const ConfigurationData& d, std::span<char> out) noexcept {
+  if (out.empty()) return 0;
+  Line line{out};
+  if (d.model && d.model->name) {
+    line.text("model ");
+    line.text(*d.model->name);
+    if (d.model->id) {
+      char id[24];
+      std::snprintf(id, sizeof id, " (id %u)", *d.model->id);
+      line.text(id);
+    }
+  } else {
+    line.text("model not given");
+  }
+  if (d.module_serial_number) {
+    line.sep();
+    line.text("serial ");
+    line.text(*d.module_serial_number);
+  }
+  const std::optional<std::string_view> unique =
+      d.radar_unique_id ? d.radar_unique_id : (d.model ? d.model->unique_id : std::nullopt);
+  if (unique) {
+    line.sep();
+    line.text("unique id ");
+    line.text(*unique);
+  }
+  if (d.software_versions && d.software_versions->firmware) {
+    line.sep();
+    line.text("firmware ");
+    line.text(*d.software_versions->firmware);
+  }
+  if (d.data_width) {
+    line.sep();
+    char width[24];
+    std::snprintf(width, sizeof width, "%d-bit data", *d.data_width);
+    line.text(width);
+  }
+  if (d.model && d.model->range_in_metres) {
+    line.sep();
+    char range[40];
+    std::snprintf(range, sizeof range, "range %.1f m", static_cast<double>(*d.model->range_in_metres));
+    line.text(range);
+  }
+  out[line.n] = '\0';
+  return line.n;
 }
 
 }  // namespace cfear::navtech

@@ -18,6 +18,8 @@ enum class EventKind : std::uint8_t {
   MessageRejected, RingFull, Fft16Bit, FftOverCapacity,
   ScanIncomplete, ScanOverflow, ScanOverBudget, ScanInvalid, SweepReset, EstimatorReset,
   CaptureEnded, CaptureFailed,  // file source: end of the capture (a = bytes), unreadable data
+  RadarIdentity,                // ConfigurationData: model, serial, firmware, data width (once per connection)
+  ConfigProtobufProblem,        // ConfigurationData undecodable, or its bin size disagrees with the fixed bytes
   Count
 };
 

@@ -84,4 +84,20 @@ struct BinSize {
 // The protobuf's rangeresolutionmetres when present, finite and > 0; else the fixed bytes.
 BinSize resolve_bin_size(const Configuration& fixed, const ConfigurationData* data) noexcept;
 
+// ---- one configuration message, read in full --------------------------------------------------
+struct ConfigurationReading {
+  ConfigurationData data;           // valid when has_protobuf
+  bool has_protobuf = false;        // protobuf bytes present and decoded
+  protobuf::Error protobuf_error = protobuf::Error::None;  // bytes present but undecodable
+  BinSize bin_size;                 // what a client should use (resolve_bin_size)
+};
+// Decodes the trailing protobuf of `fixed` (if any) and resolves the bin size. An undecodable
+// protobuf is reported in protobuf_error and ignored (fixed bytes only).
+ConfigurationReading read_configuration(const Configuration& fixed) noexcept;
+
+// One line for a log: "model CIR204-H (id 3), serial SN42, unique id U1, firmware 1.2.3,
+// 8-bit data, range 200.0 m". Fields the radar did not send are left out; strings are cut to
+// 32 characters and non-printable bytes shown as '?'. Returns the length written (< out.size()).
+std::size_t describe_radar(const ConfigurationData& data, std::span<char> out) noexcept;
+
 }  // namespace cfear::navtech

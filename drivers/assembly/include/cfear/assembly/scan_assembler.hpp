@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cfear/navtech/configuration_data.hpp"
 #include "cfear/navtech/messages.hpp"
 #include "cfear/scan.hpp"
 
@@ -35,12 +36,17 @@ struct Geometry {
   double rotation_hz = 0.0;
 
   // The geometry a Colossus configuration message announces (the one reading of its units).
+  // The bin size is the ConfigurationData protobuf's exact rangeresolutionmetres when the
+  // message carries it, else the fixed bytes' bin_size (rounded to 0.1 mm).
   static Geometry of(const navtech::Configuration& c) noexcept {
+    return of(c, navtech::read_configuration(c).bin_size);
+  }
+  static Geometry of(const navtech::Configuration& c, const navtech::BinSize& bin_size) noexcept {
     Geometry g;
     g.azimuths = c.azimuth_samples;
     g.bins = c.range_in_bins;
     g.encoder_size = c.encoder_size;
-    g.range_resolution_m = c.range_resolution_m();
+    g.range_resolution_m = bin_size.metres;
     g.range_offset_m = static_cast<double>(c.range_offset);
     g.rotation_hz = c.rotation_hz();
     return g;

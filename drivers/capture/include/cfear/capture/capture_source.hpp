@@ -7,7 +7,7 @@
 // zero-filled), a scan missing more than max_missing_share is dropped, a sweep-counter
 // restart flags the next scan `restart`. 16-bit FFT data is reduced to its top 8 bits, as in
 // cfeard. The sensor geometry comes from the capture's configuration
-// message; a capture that starts after it (a pcap begun mid-stream) uses `fallback_sensor`
+// message (the bin size from its ConfigurationData protobuf when present, as in cfeard); a capture that starts after it (a pcap begun mid-stream) uses `fallback_sensor`
 // with the bin count taken from the first FFT packet, and says so in notes().
 #include <cstdint>
 #include <deque>
@@ -23,6 +23,8 @@
 
 namespace cfear::navtech {
 class StreamDecoder;
+struct Configuration;
+struct ConfigurationReading;
 }
 
 namespace cfear::capture {
@@ -85,6 +87,7 @@ class CaptureSource final : public datasets::RadarSource {
   enum class Event { None, Configured, ScanReady, End };
   Event pump();
   void apply_configuration(const datasets::SensorInfo& sensor);
+  void note_configuration(const navtech::Configuration& c, const navtech::ConfigurationReading& reading);
   void collect(std::size_t finished);  // copies the Ready scans of the assembler's last call
   void take(const assembly::AssembledScan& scan, datasets::OwnedScan& out) const;
 
@@ -105,6 +108,7 @@ class CaptureSource final : public datasets::RadarSource {
   std::span<const std::uint8_t> pending_;  // bytes of the current chunk not yet fed
   std::vector<std::uint8_t> row8_;         // 16-bit bins scaled to 8 bits
   std::vector<std::string> notes_;
+  std::string last_configuration_note_;  // identity + bin size source, noted when it changes
   CaptureStats stats_;
 };
 
