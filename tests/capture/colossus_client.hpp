@@ -25,7 +25,8 @@ struct ReceivedMessage {
   std::uint16_t azimuth = 0;
   std::int64_t stamp_ns = 0;
   std::uint8_t bin3 = 0;  // one bin, to recognise the row
-  navtech::Configuration config;
+  navtech::Configuration config;    // type 10 (its protobuf view cleared: see payload)
+  std::vector<std::uint8_t> payload;  // types 10 and 40: the whole payload
   double t = 0;  // seconds since the client connected
 };
 
@@ -97,6 +98,9 @@ class ColossusClient {
         m.stamp_ns = r.message.fft.stamp_ns();
         m.bin3 = r.message.fft.bins.size() > 3 ? r.message.fft.bins[3] : 0;
       }
+      if (r.message.header.message_type() == navtech::MessageType::Configuration ||
+          r.message.header.message_type() == navtech::MessageType::Health)
+        m.payload.assign(r.message.payload.begin(), r.message.payload.end());
       if (r.message.header.message_type() == navtech::MessageType::Configuration) {
         m.config = r.message.configuration;
         m.config.protobuf = {};

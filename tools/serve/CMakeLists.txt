@@ -9,6 +9,7 @@ find_package(CLI11 CONFIG REQUIRED)
 
 add_library(cfear_serve STATIC
   src/packetizer.cpp
+  src/radar_health.cpp
   src/fake_radar.cpp
   src/recorder.cpp
   src/stop_signal.cpp

@@ -34,6 +34,8 @@ struct Client {
   std::string peer;
   nt::StreamDecoder decoder{nt::StreamDecoder::Limits::server()};
   bool streaming = false;
+  bool health = false;  // sent start_health_msgs (23)
+  Clock::time_point next_health;
   bool dead = false;
   std::vector<std::uint8_t> queue;  // bytes a previous send() could not take
   std::size_t queue_sent = 0;
@@ -56,6 +58,7 @@ struct FakeRadar::Impl {
   datasets::SensorInfo sensor;
   std::vector<std::uint8_t> config_msg;
   std::vector<std::uint8_t> keep_alive_msg;
+  Clock::time_point started = Clock::now();
   int listen_fd = -1;
   std::uint16_t bound_port = 0;
   std::vector<std::unique_ptr<Client>> clients;
@@ -190,8 +193,20 @@ struct FakeRadar::Impl {
         if (r.status != nt::StreamDecoder::Status::Message) continue;
         switch (r.message.header.message_type()) {
           case nt::MessageType::StartFftData:
-            if (!c.streaming) log(c.peer + ": start_fft_data (version " + std::to_string(r.message.header.version) + ")");
+          case nt::MessageType::StartNonContourFftData:  // no contour is applied here anyway
+            if (!c.streaming)
+              log(c.peer + ": " + nt::to_string(r.message.header.message_type()) + " (version " +
+                  std::to_string(r.message.header.version) + ")");
             c.streaming = true;
+            break;
+          case nt::MessageType::StartHealthMsgs:
+            if (!c.health) log(c.peer + ": start_health_msgs");
+            c.health = true;
+            c.next_health = Clock::now();  // the first one at once
+            break;
+          case nt::MessageType::StopHealthMsgs:
+            log(c.peer + ": stop_health_msgs");
+            c.health = false;
             break;
           case nt::MessageType::StopFftData:
             log(c.peer + ": stop_fft_data");
@@ -214,6 +229,33 @@ struct FakeRadar::Impl {
     for (auto& c : clients)
       if (c->dead) close_client(*c, "disconnected");
     std::erase_if(clients, [](const auto& c) { return c->fd < 0; });
+  }
+
+  // Health to every client that asked for it and is due; returns the next due time.
+  Clock::time_point send_health(Clock::time_point now) {
+    Clock::time_point next = Clock::time_point::max();
+    std::vector<std::uint8_t> msg;
+    for (auto& c : clients) {
+      if (!c->health || c->dead) continue;
+      if (now >= c->next_health) {
+        if (msg.empty()) {
+          std::vector<std::string> peers;
+          for (const auto& p : clients)
+            if (!p->dead) peers.push_back(p->peer);
+          HealthInputs in;
+          in.packets = stats.packets;
+          in.uptime_s = std::chrono::duration<double>(now - started).count();
+          in.peers = peers;
+          in.max_clients = o.max_clients;
+          msg = health_message(sensor, o.realtime ? o.speed : 1.0, o.health_faults, in);
+        }
+        send_to(*c, msg);
+        ++stats.health_messages;
+        c->next_health = now + std::chrono::milliseconds(o.health_interval_ms);
+      }
+      next = std::min(next, c->next_health);
+    }
+    return next;
   }
 
   // ---- production -------------------------------------------------------------------------
@@ -357,7 +399,8 @@ FakeRadar::FakeRadar(FakeRadarOptions options, SourceFactory source) : impl_(std
   m.factory = std::move(source);
   m.source = m.factory();
   m.sensor = m.source->sensor();
-  m.config_msg = configuration_message(m.sensor);
+  // As fast as possible has no rate to announce: the source's own.
+  m.config_msg = configuration_message(m.sensor, m.o.realtime ? m.o.speed : 1.0);
   m.keep_alive_msg.resize(nt::kHeaderSize);
   nt::encode_keep_alive(m.keep_alive_msg);
   const double hz = m.sensor.rotation_hz > 0 ? m.sensor.rotation_hz : 4.0;
@@ -392,6 +435,7 @@ FakeRadarStats FakeRadar::run(const std::atomic<bool>& stop) {
         }
         wake = std::min(wake, c->next_keep_alive);
       }
+      wake = std::min(wake, m.send_health(now));
     }
     if (m.source_done) {  // finish: deliver what is queued, then close everyone
       bool drained = true;

@@ -4,22 +4,26 @@
 #include <cmath>
 
 #include "cfear/navtech/encode.hpp"
+#include "cfear/serve/radar_health.hpp"
 
 namespace cfear::serve {
 
 namespace nt = cfear::navtech;
 
-std::vector<std::uint8_t> configuration_message(const datasets::SensorInfo& s) {
+std::vector<std::uint8_t> configuration_message(const datasets::SensorInfo& s, double speed) {
   nt::Configuration c;
   c.azimuth_samples = static_cast<std::uint16_t>(s.azimuths);
   c.bin_size = static_cast<std::uint16_t>(std::lround(s.range_resolution_m * 1e4));
   c.range_in_bins = static_cast<std::uint16_t>(s.bins);
   c.encoder_size = static_cast<std::uint16_t>(s.encoder_size);
-  c.rotation_speed_mhz = static_cast<std::uint16_t>(std::lround(s.rotation_hz * 1000.0));
-  c.packet_rate = static_cast<std::uint16_t>(std::lround(s.azimuths * s.rotation_hz));
+  const Announced rates = announced_rates(s, speed);
+  c.rotation_speed_mhz = rates.rotation_mhz;
+  c.packet_rate = rates.packet_rate;
   c.range_gain = 1.0F;
   c.range_offset = static_cast<float>(s.range_offset_m);
-  std::vector<std::uint8_t> out(nt::configuration_message_size(0));
+  const std::vector<std::uint8_t> protobuf = configuration_data(s);
+  c.protobuf = protobuf;
+  std::vector<std::uint8_t> out(nt::configuration_message_size(protobuf.size()));
   out.resize(nt::encode_configuration(out, c));
   return out;
 }

@@ -103,6 +103,12 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--reset-sweep-at", f.reset_sweep_at, "Fault: restart the sweep counter at packet N");
   cmd->add_option("--duplicate-every", f.duplicate_every, "Fault: send every Nth packet twice");
   cmd->add_option("--reorder-every", f.reorder_every, "Fault: swap every Nth packet with the next");
+  auto& h = args->radar.health_faults;
+  cmd->add_option("--health-unhealthy-at", h.unhealthy_at,
+                  "Health fault: from packet N the die temperature reads 95 C, status UNHEALTHY");
+  cmd->add_option("--not-transmitting-at", h.not_transmitting_at, "Health fault: from packet N transmitting = false");
+  cmd->add_option("--rotation-hz", h.rotation_hz, "Health fault: report this rotation rate (Hz) in Health")
+      ->check(CLI::PositiveNumber);
   cmd->callback([args] {
     try {
       const auto& stop = install_stop_signals();
@@ -115,10 +121,11 @@ void add_serve_command(CLI::App& app) {
       }
       const FakeRadarStats s = radar.run(stop);
       std::fprintf(stderr,
-                   "cfear serve: %llu scans, %llu packets, %llu keep-alives, %llu clients (%llu refused, %llu too "
-                   "slow), %llu faults injected\n",
+                   "cfear serve: %llu scans, %llu packets, %llu keep-alives, %llu health, %llu clients (%llu refused, "
+                   "%llu too slow), %llu faults injected\n",
                    static_cast<unsigned long long>(s.scans), static_cast<unsigned long long>(s.packets),
-                   static_cast<unsigned long long>(s.keep_alives), static_cast<unsigned long long>(s.clients_accepted),
+                   static_cast<unsigned long long>(s.keep_alives), static_cast<unsigned long long>(s.health_messages),
+                   static_cast<unsigned long long>(s.clients_accepted),
                    static_cast<unsigned long long>(s.clients_refused),
                    static_cast<unsigned long long>(s.clients_dropped_slow),
                    static_cast<unsigned long long>(s.faults_injected));

@@ -1,8 +1,9 @@
 #pragma once
 // A fake Navtech radar: a Colossus TCP server that streams scans from any RadarSource.
 // On connect a client gets the configuration message, then a keep-alive about once a second;
-// after it sends start_fft_data (version 0 or 1) it gets FFT packets until stop_fft_data or
-// disconnect. All streaming clients share one broadcast; production pauses while none streams.
+// after it sends start_fft_data (version 0 or 1; start_non_contour_fft_data 140 alike) it gets
+// FFT packets until stop_fft_data or disconnect; after start_health_msgs (23) a Health message
+// at once and then once per health_interval_ms, until stop_health_msgs (24). All streaming clients share one broadcast; production pauses while none streams.
 // Every message goes out in one send(); a client too slow to keep up is dropped (real-time
 // pacing) or waited for (as-fast-as-possible pacing). Single-threaded: run() is a poll loop.
 #include <atomic>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "cfear/datasets/radar_source.hpp"
+#include "cfear/serve/radar_health.hpp"
 
 namespace cfear::serve {
 
@@ -39,6 +41,8 @@ struct FakeRadarOptions {
   std::uint32_t keep_alive_ms = 1000;
   std::size_t client_queue_limit = 8u << 20;  // real-time: a client further behind is dropped
   Faults faults;
+  HealthFaults health_faults;         // what the Health messages report (radar_health.hpp)
+  std::uint32_t health_interval_ms = 1000;  // Health period for clients that sent 23
   std::function<void(const std::string&)> log;  // default: stderr
 };
 
@@ -49,6 +53,7 @@ struct FakeRadarStats {
   std::uint64_t scans = 0;             // scans read from the source
   std::uint64_t packets = 0;           // FFT packets produced (broadcast once each)
   std::uint64_t keep_alives = 0;
+  std::uint64_t health_messages = 0;
   std::uint64_t bytes_sent = 0;
   std::uint64_t loops = 0;
   std::uint64_t faults_injected = 0;

@@ -10,8 +10,10 @@
 
 namespace cfear::serve {
 
-// The configuration message for `sensor` (bin size rounded to the protocol's 0.1 mm unit).
-std::vector<std::uint8_t> configuration_message(const datasets::SensorInfo& sensor);
+// The configuration message for `sensor`: the fixed bytes (bin size rounded to the protocol's
+// 0.1 mm unit; rotation and packet rate times `speed`, as the data will arrive), then the
+// ConfigurationData protobuf with the exact bin size (radar_health.hpp).
+std::vector<std::uint8_t> configuration_message(const datasets::SensorInfo& sensor, double speed = 1.0);
 
 class Packetizer {
  public:
