@@ -12,7 +12,7 @@ target_include_directories(cfear_spsc_ring INTERFACE
 add_library(cfear_daemon_config src/config.cpp)
 target_include_directories(cfear_daemon_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(cfear_daemon_config PUBLIC cfear::core PRIVATE PkgConfig::TOMLPP)
+target_link_libraries(cfear_daemon_config PUBLIC cfear::core PRIVATE cfear::firmware_if PkgConfig::TOMLPP)
 cfear_warnings(cfear_daemon_config)
 
 # The daemon runtime.
@@ -20,6 +20,7 @@ find_package(Threads REQUIRED)
 add_library(cfear_daemon
   src/daemon.cpp
   src/ring_feeder.cpp
+  src/radar_health.cpp
   src/rx_worker.cpp
   src/capture_rx_worker.cpp
   src/odometry_worker.cpp

@@ -2,6 +2,9 @@
 // key's dotted name and source line, so every error message can say exactly what is wrong.
 #include "cfear/daemon/config.hpp"
 
+#include "cfear/can/frame.hpp"
+#include "cfear/can/messages.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -226,6 +229,8 @@ DaemonConfig parse_config(std::string_view text, std::string_view source) {
     r.uint("silence_timeout_ms", c.radar.silence_timeout_ms, 10, 600000);
     r.uint("reconnect_min_ms", c.radar.reconnect_min_ms, 1, 600000);
     r.uint("reconnect_max_ms", c.radar.reconnect_max_ms, 1, 3600000);
+    r.boolean("request_health", c.radar.request_health);
+    r.uint("health_timeout_ms", c.radar.health_timeout_ms, 100, 600000);
     r.finish();
     if (c.radar.address.empty()) throw ConfigError(std::string(source) + ": radar.address: must not be empty");
     if (c.radar.from_capture() && c.radar.capture.empty())
@@ -301,8 +306,9 @@ DaemonConfig parse_config(std::string_view text, std::string_view source) {
                           "\" is not socketcan:<ifname> or candump:<path>");
       }
     }
-    if (!c.can.extended_ids && c.can.base_id + 8 > 0x7FF)
-      throw ConfigError(std::string(source) + ": can.base_id: standard ids end at 0x7FF (set can.extended_ids)");
+    if (!(cfear::can::Layout{c.can.base_id, c.can.extended_ids}.valid()))
+      throw ConfigError(std::string(source) + ": can.base_id: the " + std::to_string(cfear::can::kMessageCount) +
+                        " message ids from it must end by " + (c.can.extended_ids ? "0x1FFFFFFF" : "0x7FF (set can.extended_ids)"));
   }
   {
     TableReader r(subtable(root, "pose_file", source), "pose_file.", source);
@@ -316,6 +322,7 @@ DaemonConfig parse_config(std::string_view text, std::string_view source) {
     r.string("chip", c.gpio.chip);
     r.sint("heartbeat_line", c.gpio.heartbeat_line, -1, 1023);
     r.sint("fault_line", c.gpio.fault_line, -1, 1023);
+    r.boolean("fault_on_radar_unhealthy", c.gpio.fault_on_radar_unhealthy);
     r.finish();
   }
   {

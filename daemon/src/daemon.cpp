@@ -122,7 +122,29 @@ struct Daemon::Impl {
         to_string(c.radar_state.load()), c.scans_seen(), c.processed.load(), c.dropped(),
         c.dropped_incomplete.load(), c.overflow(), c.dropped_over_budget.load(),
         c.dropped_invalid.load(), ms(c.latency_p50_ns.load()), ms(c.latency_p99_ns.load()),
-        ms(c.last_processing_ns.load()), c.connects.load(), c.can_frames_dropped.load());
+        ms(c.last_processing_ns.load()), c.connects.load(), c.can_frames_dropped.load()) +
+           " radar-health=" + describe(radar_health_now(mono_ns()));
+  }
+
+  RadarHealthSnapshot radar_health_now(std::int64_t now) const {
+    return shared.radar_health.read(now, static_cast<std::int64_t>(config.radar.health_timeout_ms) * 1'000'000);
+  }
+
+  // Logs the radar's health when its verdict changes, and repeats a bad one at most once per
+  // log.repeat_interval_ms.
+  void log_radar_health(spdlog::logger& log, RateLimiter& limiter, std::int64_t now) {
+    const RadarHealthSnapshot h = radar_health_now(now);
+    const int verdict = !h.known ? 0 : h.unhealthy() ? 3 : h.status == cfear::can::RadarHealth::Warning ? 2 : 1;
+    const bool bad = verdict >= 2;
+    std::uint64_t suppressed = 0;
+    if (verdict != last_health_verdict_) {
+      last_health_verdict_ = verdict;
+      limiter.allow(0, now, suppressed);  // restart the repeat interval
+      if (bad) log.warn("radar health: {}", describe(h));
+      else log.info("radar health: {}", describe(h));
+    } else if (bad && limiter.allow(0, now, suppressed)) {
+      log.warn("radar health: {} (still)", describe(h));
+    }
   }
 
   // The name of a thread whose heartbeat is older than the stall timeout, or nullptr.
@@ -166,6 +188,7 @@ struct Daemon::Impl {
 
     RateLimiter limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
     RateLimiter stall_limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
+    RateLimiter health_limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
     const std::int64_t status_ns = static_cast<std::int64_t>(config.supervision.status_interval_ms) * 1'000'000;
     const std::int64_t ping_ns = notifier.watchdog_ns() / 2;
     const std::string input =
@@ -187,6 +210,7 @@ struct Daemon::Impl {
       const std::int64_t now = mono_ns();
       drain_events(shared.rx_events, limiter, log, now);
       drain_events(shared.odometry_events, limiter, log, now);
+      log_radar_health(log, health_limiter, now);
       if (now >= next_status) {
         notifier.status(status_line());
         next_status = now + status_ns;
@@ -220,6 +244,7 @@ struct Daemon::Impl {
   DaemonConfig config;
   Shared shared;
   Notifier notifier;
+  int last_health_verdict_ = 0;  // 0 unknown, 1 healthy, 2 warning, 3 unhealthy (log_radar_health)
   std::unique_ptr<cfear::gpio::Outputs> gpio;
   std::unique_ptr<Worker> rx, odometry, output;
   std::thread rx_thread, odometry_thread, output_thread;

@@ -80,6 +80,7 @@ void log_one(spdlog::logger& log, const Event& e, std::uint64_t suppressed) {
     case EventKind::CaptureFailed: log.error("capture: {}; input stopped here", text); break;
     case EventKind::RadarIdentity: log.info("radar: {}", text); break;
     case EventKind::ConfigProtobufProblem: log.warn("radar: configuration protobuf: {}{}", text, more); break;
+    case EventKind::HealthRejected: log.warn("radar: Health message not decodable: {}{}", text, more); break;
     case EventKind::Count: break;
   }
 }

@@ -144,7 +144,25 @@ class OutputWorker final : public Worker {
     last_status_ns_ = now;
   }
 
+  // The radar's latest Health, into the CFEAR_RadarHealth / CFEAR_RadarRates fields of `set`.
+  void add_radar_health(cc::OdometrySet& set, std::int64_t now) {
+    radar_health_ = s_.radar_health.read(now, health_timeout_ns_);
+    const RadarHealthSnapshot& h = radar_health_;
+    if (!h.known) return;  // every field "not available", RadarHealth UNKNOWN
+    set.radar_health = h.status;
+    set.radar_transmitting = h.transmitting;
+    set.radar_worst_field = h.worst_field;
+    if (h.encoder_errors)
+      set.radar_encoder_errors = static_cast<std::uint32_t>(std::max<std::int32_t>(*h.encoder_errors, 0));
+    set.radar_hottest_c = static_cast<double>(h.hottest_c);
+    set.radar_rotation_hz = static_cast<double>(h.rotation_hz);
+    set.radar_expected_rotation_hz = static_cast<double>(h.expected_rotation_hz);
+    set.radar_packet_rate = static_cast<double>(h.packet_rate);
+    set.radar_expected_packet_rate = static_cast<double>(h.expected_packet_rate);
+  }
+
   void send(cc::OdometrySet& set, std::int64_t wall) {
+    add_radar_health(set, mono_ns());
     set.sequence = sequence_++;  // one sequence over every set, so consumers can group frames
     set.dropped_scans = static_cast<std::uint16_t>(s_.counters.dropped() & 0xFFFFU);
     set.over_budget_scans = static_cast<std::uint16_t>(s_.counters.dropped_over_budget.load() & 0xFFFFU);
@@ -165,7 +183,9 @@ class OutputWorker final : public Worker {
   void update_fault(std::int64_t now) {
     const bool fresh = now - last_set_ns_ < 2 * kCycleNs;
     const bool good = last_state_ == cc::State::Ok || last_state_ == cc::State::Degraded;
-    res_.gpio->set_fault(!(fresh && good));
+    // gpio.fault_on_radar_unhealthy: the radar's own verdict counts too (unknown never does).
+    const bool radar_bad = s_.config.gpio.fault_on_radar_unhealthy && radar_health_.unhealthy();
+    res_.gpio->set_fault(!(fresh && good) || radar_bad);
   }
 
   // Error frames, re-opening, and reporting sink state changes (a normal thread: logs directly).
@@ -201,6 +221,8 @@ class OutputWorker final : public Worker {
   RateLimiter limiter_{static_cast<std::int64_t>(s_.config.log.repeat_interval_ms) * 1'000'000};
   bool heartbeat_ = false;
   cc::State last_state_ = cc::State::NotAvailable;
+  RadarHealthSnapshot radar_health_;  // as last published
+  const std::int64_t health_timeout_ns_ = static_cast<std::int64_t>(s_.config.radar.health_timeout_ms) * 1'000'000;
   std::int64_t last_set_ns_ = -(1LL << 62);
   std::int64_t last_status_ns_ = -(1LL << 62);
   std::uint32_t sequence_ = 0;

@@ -8,6 +8,7 @@
 
 #include "cfear/navtech/configuration_data.hpp"
 #include "cfear/navtech/encode.hpp"
+#include "cfear/navtech/health.hpp"
 
 namespace cfear::daemon {
 
@@ -36,6 +37,7 @@ RingFeeder::Drained RingFeeder::drain(nt::StreamDecoder& decoder, std::int64_t r
       case nt::MessageType::Configuration: d.configured = on_configuration(m.configuration) || d.configured; break;
       case nt::MessageType::FftData:
       case nt::MessageType::HighPrecisionFftData: d.pushed = on_fft(m.fft, recv_ns, recv_wall_ns) || d.pushed; break;
+      case nt::MessageType::Health: on_health(m.payload, recv_ns); break;
       default: break;  // keep-alive and anything else: only proves the radar is alive
     }
   }
@@ -84,6 +86,18 @@ bool RingFeeder::on_configuration(const nt::Configuration& c) {
                 g.range_resolution_m, nt::to_string(reading.bin_size.source), g.encoder_size, g.rotation_hz);
   s_.rx_event(Event::make(EventKind::ConfigAccepted, 0, 0, text));
   return true;
+}
+
+void RingFeeder::on_health(std::span<const std::uint8_t> payload, std::int64_t recv_ns) {
+  nt::Health health;
+  const cfear::protobuf::Error e = nt::decode_health(payload, health);
+  if (e != cfear::protobuf::Error::None) {
+    bump(s_.counters.health_rejected);
+    s_.rx_event(Event::make(EventKind::HealthRejected, 0, 0, cfear::protobuf::to_string(e)));
+    return;
+  }
+  bump(s_.counters.health_messages);
+  s_.radar_health.publish(nt::summarize(health), recv_ns);
 }
 
 void RingFeeder::report_protobuf(const nt::Configuration& c, const nt::ConfigurationReading& reading) {

@@ -4,6 +4,7 @@
 //  - configuration: checked against the capacities, then a Geometry marker; the bin size is
 //    the ConfigurationData protobuf's exact one when present (a disagreement with the fixed
 //    bytes is reported, the protobuf wins); the radar's identity is logged once per session;
+//  - Health (type 40): decoded and posted on Shared::radar_health (not into the ring);
 //  - FFT data: one azimuth slot; 16-bit data (type 31) is reduced to its top 8 bits, counted
 //    in fft_16bit; a packet without a radar stamp gets the receive time;
 //  - ring full: Drop mode loses the azimuth and the next slot says how many were lost
@@ -32,6 +33,7 @@ class RingFeeder {
   void new_session() noexcept {
     configured_ = false;
     identity_logged_ = false;
+    s_.radar_health.forget();
   }
   void set_when_full(WhenFull when_full) noexcept { when_full_ = when_full; }
   // Handles every complete message in the decoder. `recv_ns`: monotonic arrival of the bytes;
@@ -45,6 +47,7 @@ class RingFeeder {
   bool stopping() const noexcept { return s_.stop.load(std::memory_order_relaxed); }
   AzimuthSlot* write_slot();  // nullptr: ring full (Drop) or stopping (Wait)
   bool on_configuration(const navtech::Configuration& c);
+  void on_health(std::span<const std::uint8_t> payload, std::int64_t recv_ns);
   void report_protobuf(const navtech::Configuration& c, const navtech::ConfigurationReading& reading);
   bool on_fft(const navtech::FftData& fft, std::int64_t recv_ns, std::int64_t recv_wall_ns);
   void track_rotation(std::uint16_t ticks);

@@ -105,7 +105,7 @@ class RxWorker final : public Worker {
     return streamed;
   }
 
-  // A configuration was accepted: ask the radar for FFT data.
+  // A configuration was accepted: ask the radar for FFT data (and its Health messages).
   void start_streaming() {
     std::uint8_t start[nt::kHeaderSize];
     const std::size_t n = nt::encode_start_fft_data(start);
@@ -113,6 +113,15 @@ class RxWorker final : public Worker {
       s_.rx_event(Event::make(EventKind::Disconnected, 0, 0, client_.error()));
       client_.close();
       return;
+    }
+    if (cfg_.request_health) {
+      std::uint8_t health[nt::kHeaderSize];
+      const std::size_t h = nt::encode_empty(health, nt::MessageType::StartHealthMsgs);
+      if (!client_.send_all({health, h}, 1000)) {
+        s_.rx_event(Event::make(EventKind::Disconnected, 0, 0, client_.error()));
+        client_.close();
+        return;
+      }
     }
     state(RadarState::Streaming);
   }

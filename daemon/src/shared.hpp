@@ -15,6 +15,7 @@
 #include "cfear/daemon/doorbell.hpp"
 #include "cfear/daemon/events.hpp"
 #include "cfear/daemon/pose_file.hpp"
+#include "cfear/daemon/radar_health.hpp"
 #include "cfear/daemon/spsc_ring.hpp"
 #include "cfear/result.hpp"
 
@@ -68,6 +69,7 @@ struct Shared {
   // rx for a capture without receive stamps.
   std::atomic<bool> lossless{false};
   Heartbeat rx_beat, odometry_beat, output_beat;
+  RadarHealthBoard radar_health;        // rx -> output (CAN, GPIO), supervisor (STATUS, log)
 
   std::vector<std::uint8_t> arena;      // bins of every azimuth slot
   SpscRing<AzimuthSlot> azimuths;       // rx -> odometry

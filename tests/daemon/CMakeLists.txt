@@ -7,6 +7,9 @@ cfear_add_test(daemon_scan_assembler_test SOURCES scan_assembler_test.cpp LIBS c
 cfear_add_test(daemon_e2e_test SOURCES daemon_e2e_test.cpp
                LIBS cfear_daemon cfear::firmware_if cfear::core Threads::Threads
                LABELS concurrency TIMEOUT 300)
+cfear_add_test(daemon_radar_health_test SOURCES daemon_radar_health_test.cpp
+               LIBS cfear_daemon cfear::firmware_if cfear::core Threads::Threads
+               LABELS concurrency TIMEOUT 300)
 cfear_add_test(daemon_supervision_test SOURCES daemon_supervision_test.cpp
                LIBS cfear_daemon cfear::firmware_if cfear::core Threads::Threads
                LABELS concurrency TIMEOUT 300)

@@ -190,15 +190,19 @@ TEST_CASE("identifiers: base id, 29-bit layout, and which frames are ours") {
   CHECK(message_of(f, ext) == MessageId::Status);
   CHECK_FALSE(message_of(f, Layout{}).has_value());  // width differs
   Frame other = f;
-  other.id = 0x18FF1008;
+  other.id = 0x18FF1000 + static_cast<std::uint32_t>(kMessageCount) - 1;
+  CHECK(message_of(other, ext).has_value());  // the last message of the set
+  other.id = 0x18FF1000 + static_cast<std::uint32_t>(kMessageCount);
   CHECK_FALSE(message_of(other, ext).has_value());
   other.id = 0x18FF0FFF;
   CHECK_FALSE(message_of(other, ext).has_value());
 
-  CHECK(Layout{0x7F8, false}.valid());
-  CHECK_FALSE(Layout{0x7F9, false}.valid());
-  CHECK_FALSE(Layout{0x1FFFFFF9, true}.valid());
-  CHECK(Layout{0x1FFFFFF8, true}.valid());
+  // The set's last id must fit: 0x7FF / 0x1FFFFFFF minus kMessageCount - 1.
+  constexpr auto n = static_cast<std::uint32_t>(kMessageCount);
+  CHECK(Layout{0x800 - n, false}.valid());
+  CHECK_FALSE(Layout{0x801 - n, false}.valid());
+  CHECK_FALSE(Layout{0x20000001 - n, true}.valid());
+  CHECK(Layout{0x20000000 - n, true}.valid());
 }
 
 TEST_CASE("every state and message has a name") {

@@ -90,11 +90,32 @@ const std::map<std::string, Access>& accessors() {
       {"CFEAR_Timing.ProcessingTime", {[](const OdometrySet& s) { return s.processing_time_s * 1e3; },
                                        [](OdometrySet& s, double v) { s.processing_time_s = v * 1e-3; }}},
       {"CFEAR_Timing.Latency", {[](const OdometrySet& s) { return s.latency_s * 1e3; }, [](OdometrySet& s, double v) { s.latency_s = v * 1e-3; }}},
+      {"CFEAR_RadarHealth.RadarHealth", {[](const OdometrySet& s) { return static_cast<double>(s.radar_health); },
+                                         [](OdometrySet& s, double v) { s.radar_health = static_cast<RadarHealth>(static_cast<int>(v)); }}},
+      {"CFEAR_RadarHealth.Transmitting",
+       {[](const OdometrySet& s) { return s.radar_transmitting ? (*s.radar_transmitting ? 1.0 : 0.0) : std::nan(""); },
+        [](OdometrySet& s, double v) { s.radar_transmitting = v != 0.0; }}},
+      {"CFEAR_RadarHealth.WorstField",
+       {[](const OdometrySet& s) { return s.radar_worst_field ? static_cast<double>(*s.radar_worst_field) : std::nan(""); },
+        [](OdometrySet& s, double v) { s.radar_worst_field = static_cast<HealthField>(static_cast<int>(v)); }}},
+      {"CFEAR_RadarHealth.EncoderErrors", {[](const OdometrySet& s) { return opt(s.radar_encoder_errors); },
+                                           [](OdometrySet& s, double v) { s.radar_encoder_errors = static_cast<std::uint32_t>(v); }}},
+      {"CFEAR_RadarHealth.HottestTemp", {[](const OdometrySet& s) { return s.radar_hottest_c; }, [](OdometrySet& s, double v) { s.radar_hottest_c = v; }}},
+      {"CFEAR_RadarRates.Rotation", {[](const OdometrySet& s) { return s.radar_rotation_hz; }, [](OdometrySet& s, double v) { s.radar_rotation_hz = v; }}},
+      {"CFEAR_RadarRates.ExpectedRotation", {[](const OdometrySet& s) { return s.radar_expected_rotation_hz; },
+                                             [](OdometrySet& s, double v) { s.radar_expected_rotation_hz = v; }}},
+      {"CFEAR_RadarRates.PacketRate", {[](const OdometrySet& s) { return s.radar_packet_rate; }, [](OdometrySet& s, double v) { s.radar_packet_rate = v; }}},
+      {"CFEAR_RadarRates.ExpectedPacketRate", {[](const OdometrySet& s) { return s.radar_expected_packet_rate; },
+                                               [](OdometrySet& s, double v) { s.radar_expected_packet_rate = v; }}},
   };
   return a;
 }
 
 bool is_e2e(const std::string& name) { return name == "CRC" || name == "AliveCounter" || name == "Sequence"; }
+// Signals whose values are named (a value table beyond "NotAvailable").
+bool is_enumerated(const std::string& name) {
+  return name == "State" || name == "RadarHealth" || name == "Transmitting" || name == "WorstField";
+}
 
 const SignalSpec* spec_for(MessageId id, const std::string& name) {
   for (const SignalSpec& s : signal_specs()) {
@@ -119,7 +140,7 @@ std::vector<std::int64_t> raw_samples(const DbcSignal& s, std::mt19937_64& rng) 
 }
 }  // namespace
 
-TEST_CASE("the DBC parses and lists the eight messages at base id 0x300 with cycle time and data id") {
+TEST_CASE("the DBC parses and lists the ten messages at base id 0x300 with cycle time and data id") {
   const Dbc& dbc = contract();
   REQUIRE(dbc.messages.size() == kMessageCount);
   CHECK(dbc.attribute_types.count("GenMsgCycleTime") == 1);
@@ -170,7 +191,7 @@ TEST_CASE("every DBC signal matches the C++ signal table, and vice versa") {
         const auto na = static_cast<std::int64_t>(not_available_raw(*spec));
         REQUIRE(s.values.count(na) == 1);
         CHECK(s.values.at(na) == "NotAvailable");
-      } else if (s.name != "State") {
+      } else if (!is_enumerated(s.name)) {
         CHECK(s.values.empty());
       }
     }
@@ -188,6 +209,28 @@ TEST_CASE("the State value table matches the C++ enum") {
     CHECK(s->values.at(raw) == to_string(st));
   }
   CHECK(s->values.size() == 6);
+}
+
+TEST_CASE("the RadarHealth and WorstField value tables match the C++ enums") {
+  const DbcSignal* h = contract().message(0x308)->signal("RadarHealth");
+  REQUIRE(h != nullptr);
+  for (RadarHealth v : {RadarHealth::Unhealthy, RadarHealth::Warning, RadarHealth::Healthy, RadarHealth::Unknown}) {
+    const auto raw = static_cast<std::int64_t>(v);
+    REQUIRE(h->values.count(raw) == 1);
+    CHECK(h->values.at(raw) == to_string(v));
+  }
+  CHECK(h->values.size() == 4);
+  const DbcSignal* w = contract().message(0x308)->signal("WorstField");
+  REQUIRE(w != nullptr);
+  for (std::uint8_t i = 0; i < kHealthFieldCount; ++i) {
+    REQUIRE(w->values.count(i) == 1);
+    CHECK(w->values.at(i) == to_string(static_cast<HealthField>(i)));
+  }
+  CHECK(w->values.size() == kHealthFieldCount + 1);  // and NotAvailable
+  const DbcSignal* t = contract().message(0x308)->signal("Transmitting");
+  REQUIRE(t != nullptr);
+  CHECK(t->values.at(0) == "NO");
+  CHECK(t->values.at(1) == "YES");
 }
 
 TEST_CASE("random values round-trip between the DBC definition and the packer, both ways") {

@@ -21,6 +21,8 @@ const char* message_name(MessageId id) noexcept {
     case MessageId::Quality: return "CFEAR_Quality";
     case MessageId::Status: return "CFEAR_Status";
     case MessageId::Timing: return "CFEAR_Timing";
+    case MessageId::RadarHealth: return "CFEAR_RadarHealth";
+    case MessageId::RadarRates: return "CFEAR_RadarRates";
   }
   return "CFEAR_Unknown";
 }
@@ -33,6 +35,30 @@ const char* to_string(State state) noexcept {
     case State::RadarLost: return "RADAR_LOST";
     case State::Fault: return "FAULT";
     case State::NotAvailable: return "NOT_AVAILABLE";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(RadarHealth health) noexcept {
+  switch (health) {
+    case RadarHealth::Unhealthy: return "UNHEALTHY";
+    case RadarHealth::Warning: return "WARNING";
+    case RadarHealth::Healthy: return "HEALTHY";
+    case RadarHealth::Unknown: return "UNKNOWN";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(HealthField field) noexcept {
+  switch (field) {
+    case HealthField::DieTemperature: return "DIE_TEMPERATURE";
+    case HealthField::SocTemperature: return "SOC_TEMPERATURE";
+    case HealthField::VcoTemperature: return "VCO_TEMPERATURE";
+    case HealthField::AmbientTemperature: return "AMBIENT_TEMPERATURE";
+    case HealthField::Rotation: return "ROTATION";
+    case HealthField::PacketRate: return "PACKET_RATE";
+    case HealthField::RfHealthCheck: return "RF_HEALTH_CHECK";
+    case HealthField::MotorCurrent: return "MOTOR_CURRENT";
   }
   return "UNKNOWN";
 }

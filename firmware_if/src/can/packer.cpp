@@ -40,6 +40,16 @@ State state_of(double raw) noexcept {
   return (v >= 0 && v <= static_cast<int>(State::Fault)) ? static_cast<State>(v) : State::NotAvailable;
 }
 
+RadarHealth radar_health_of(double raw) noexcept {
+  const auto v = static_cast<int>(raw);
+  return (v >= 0 && v <= static_cast<int>(RadarHealth::Unknown)) ? static_cast<RadarHealth>(v) : RadarHealth::Unknown;
+}
+double optional_flag(const std::optional<bool>& v) noexcept { return v ? (*v ? 1.0 : 0.0) : std::nan(""); }
+std::optional<bool> flag_of(double v) noexcept {
+  if (std::isnan(v)) return std::nullopt;
+  return v != 0.0;  // raw 2 is outside the contract: read as "yes", as any non-zero
+}
+
 // Stamp is handled in integers (see pack_message/unpack_message): not bound here.
 constexpr Binding kBindings[] = {
     {signal_index(M::PositionX, "PoseX"), [](const OdometrySet& s) { return s.x_m; },
@@ -79,6 +89,33 @@ constexpr Binding kBindings[] = {
      [](OdometrySet& s, double v) { s.processing_time_s = v * 1e-3; }},
     {signal_index(M::Timing, "Latency"), [](const OdometrySet& s) { return s.latency_s * 1e3; },
      [](OdometrySet& s, double v) { s.latency_s = v * 1e-3; }},
+    {signal_index(M::RadarHealth, "RadarHealth"),
+     [](const OdometrySet& s) { return static_cast<double>(s.radar_health); },
+     [](OdometrySet& s, double v) { s.radar_health = radar_health_of(v); }},
+    {signal_index(M::RadarHealth, "Transmitting"), [](const OdometrySet& s) { return optional_flag(s.radar_transmitting); },
+     [](OdometrySet& s, double v) { s.radar_transmitting = flag_of(v); }},
+    {signal_index(M::RadarHealth, "WorstField"),
+     [](const OdometrySet& s) { return s.radar_worst_field ? static_cast<double>(*s.radar_worst_field) : std::nan(""); },
+     [](OdometrySet& s, double v) {
+       s.radar_worst_field = std::isnan(v) || v >= kHealthFieldCount
+                                 ? std::nullopt
+                                 : std::optional<HealthField>(static_cast<HealthField>(static_cast<int>(v)));
+     }},
+    {signal_index(M::RadarHealth, "EncoderErrors"),
+     [](const OdometrySet& s) { return optional_count(s.radar_encoder_errors); },
+     [](OdometrySet& s, double v) {
+       s.radar_encoder_errors = std::isnan(v) ? std::nullopt : std::optional<std::uint32_t>(static_cast<std::uint32_t>(v));
+     }},
+    {signal_index(M::RadarHealth, "HottestTemp"), [](const OdometrySet& s) { return s.radar_hottest_c; },
+     [](OdometrySet& s, double v) { s.radar_hottest_c = v; }},
+    {signal_index(M::RadarRates, "Rotation"), [](const OdometrySet& s) { return s.radar_rotation_hz; },
+     [](OdometrySet& s, double v) { s.radar_rotation_hz = v; }},
+    {signal_index(M::RadarRates, "ExpectedRotation"), [](const OdometrySet& s) { return s.radar_expected_rotation_hz; },
+     [](OdometrySet& s, double v) { s.radar_expected_rotation_hz = v; }},
+    {signal_index(M::RadarRates, "PacketRate"), [](const OdometrySet& s) { return s.radar_packet_rate; },
+     [](OdometrySet& s, double v) { s.radar_packet_rate = v; }},
+    {signal_index(M::RadarRates, "ExpectedPacketRate"), [](const OdometrySet& s) { return s.radar_expected_packet_rate; },
+     [](OdometrySet& s, double v) { s.radar_expected_packet_rate = v; }},
 };
 
 constexpr std::size_t kStamp = signal_index(M::Time, "Stamp");

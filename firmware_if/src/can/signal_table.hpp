@@ -41,6 +41,17 @@ inline constexpr SignalSpec kSignals[] = {
     CFEAR_E2E(M::Timing),
     {"ProcessingTime", M::Timing, 16, 16, false, 0.01, 0.0, "ms", true},
     {"Latency", M::Timing, 32, 16, false, 0.1, 0.0, "ms", true},
+    CFEAR_E2E(M::RadarHealth),
+    {"RadarHealth", M::RadarHealth, 16, 4, false, 1.0, 0.0, "", false},
+    {"Transmitting", M::RadarHealth, 20, 2, false, 1.0, 0.0, "", true},
+    {"WorstField", M::RadarHealth, 24, 4, false, 1.0, 0.0, "", true},
+    {"EncoderErrors", M::RadarHealth, 32, 16, false, 1.0, 0.0, "", true},
+    {"HottestTemp", M::RadarHealth, 48, 16, true, 0.1, 0.0, "degC", true},
+    CFEAR_E2E(M::RadarRates),
+    {"Rotation", M::RadarRates, 16, 12, false, 0.01, 0.0, "Hz", true},
+    {"ExpectedRotation", M::RadarRates, 28, 12, false, 0.01, 0.0, "Hz", true},
+    {"PacketRate", M::RadarRates, 40, 12, false, 2.0, 0.0, "1/s", true},
+    {"ExpectedPacketRate", M::RadarRates, 52, 12, false, 2.0, 0.0, "1/s", true},
 };
 #undef CFEAR_E2E
 

@@ -179,12 +179,15 @@ int severity(HealthStatus s) {
 
 HealthSummary summarize(const Health& health) noexcept {
   HealthSummary s;
-  for (const auto& [name, info] : health.infos()) {
-    if (!*info) continue;
-    const HealthStatus st = (*info)->status_or_unknown();
+  const auto all = health.infos();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const auto& info = *all[i].info;
+    if (!info) continue;
+    const HealthStatus st = info->status_or_unknown();
     if (s.worst_name == nullptr || severity(st) < severity(s.worst)) {
       s.worst = st;
-      s.worst_name = name;
+      s.worst_name = all[i].name;
+      s.worst_index = static_cast<int>(i);
     }
   }
   s.transmitting = health.transmitting;

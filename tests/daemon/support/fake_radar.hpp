@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "cfear/navtech/encode.hpp"
+#include "cfear/navtech/health.hpp"
 #include "cfear/navtech/stream_decoder.hpp"
 #include "synthetic_scans.hpp"
 
@@ -66,6 +68,38 @@ class RadarSession {
     }
     return false;
   }
+  // Waits until the client has sent every command in `types` (in any order, across reads);
+  // false on timeout or close. Commands are kept across calls (unlike wait_start()).
+  bool wait_commands(std::vector<nt::MessageType> types, int timeout_ms = 3000) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    const auto all_seen = [&] {
+      return std::all_of(types.begin(), types.end(), [&](nt::MessageType t) {
+        return std::find(commands_seen.begin(), commands_seen.end(), t) != commands_seen.end();
+      });
+    };
+    while (!all_seen() && std::chrono::steady_clock::now() < until && !stopping()) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      auto area = commands_.write_area();
+      const ssize_t n = ::recv(fd_, area.data(), area.size(), 0);
+      if (n <= 0) return false;
+      commands_.commit(static_cast<std::size_t>(n));
+      for (auto r = commands_.next(); r.status != nt::StreamDecoder::Status::NeedMore; r = commands_.next())
+        if (r.status == nt::StreamDecoder::Status::Message) commands_seen.push_back(r.message.header.message_type());
+    }
+    return all_seen();
+  }
+  // A Health message (type 40), one write.
+  bool send_health(const nt::Health& h) {
+    std::vector<std::uint8_t> buf(nt::kHeaderSize + nt::health_size(h));
+    nt::Header header;
+    header.type = static_cast<std::uint8_t>(nt::MessageType::Health);
+    header.payload_length = static_cast<std::uint32_t>(buf.size() - nt::kHeaderSize);
+    nt::encode_header(buf, header);
+    return nt::encode_health(std::span(buf).subspan(nt::kHeaderSize), h) > 0 && send_raw(buf.data(), buf.size());
+  }
+  std::vector<nt::MessageType> commands_seen;  // by wait_commands()
+
   // One azimuth of a synthetic scan as a type-30 message (one write).
   std::vector<std::uint8_t> azimuth_message(const SyntheticScan& s, std::uint32_t i) {
     nt::FftData f;
@@ -110,6 +144,7 @@ class RadarSession {
   int fd_;
   int index_;
   const std::atomic<bool>& stop_;
+  nt::StreamDecoder commands_{nt::StreamDecoder::Limits::server()};
 };
 
 class FakeRadar {

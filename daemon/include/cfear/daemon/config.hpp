@@ -23,6 +23,8 @@ struct RadarConfig {
   std::uint32_t silence_timeout_ms = 1000;  // no bytes for this long: reconnect
   std::uint32_t reconnect_min_ms = 100;     // first back-off delay, doubled per failure
   std::uint32_t reconnect_max_ms = 5000;    // back-off cap
+  bool request_health = true;               // send start_health_msgs (23) with start_fft_data
+  std::uint32_t health_timeout_ms = 5000;   // no Health for this long: radar health unknown
 
   bool from_capture() const noexcept { return source == "capture"; }
   // capture_speed 0: nothing may be dropped for being late (rx waits for ring space).
@@ -67,6 +69,7 @@ struct GpioConfig {
   std::string chip = "gpiochip0";
   std::int32_t heartbeat_line = -1;  // -1: unused
   std::int32_t fault_line = -1;      // -1: unused; active-low, open-drain
+  bool fault_on_radar_unhealthy = false;  // also assert the fault while the radar reports UNHEALTHY / not transmitting
 };
 
 struct RealtimeConfig {

@@ -27,6 +27,7 @@ struct Counters {
   Counter messages_rejected{0}, garbage_bytes{0}, resyncs{0};
   Counter fft_before_config{0}, fft_over_capacity{0};
   Counter fft_16bit{0};  // 16-bit FFT packets (type 31), reduced to their top 8 bits and used
+  Counter health_messages{0}, health_rejected{0};  // Health (type 40) decoded / undecodable
   Counter config_protobuf_problems{0};  // ConfigurationData undecodable, or bin size disagreeing
   std::atomic<std::uint64_t> bin_size_pm{0};   // bin size in use (picometres), 0 before a configuration
   std::atomic<bool> bin_size_from_protobuf{false};  // ...taken from ConfigurationData.rangeresolutionmetres

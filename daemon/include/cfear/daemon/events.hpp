@@ -20,6 +20,7 @@ enum class EventKind : std::uint8_t {
   CaptureEnded, CaptureFailed,  // file source: end of the capture (a = bytes), unreadable data
   RadarIdentity,                // ConfigurationData: model, serial, firmware, data width (once per connection)
   ConfigProtobufProblem,        // ConfigurationData undecodable, or its bin size disagrees with the fixed bytes
+  HealthRejected,               // a Health message (type 40) that does not decode (text: why)
   Count
 };
 

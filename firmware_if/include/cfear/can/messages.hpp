@@ -26,8 +26,10 @@ enum class MessageId : std::uint8_t {
   Quality = 5,    // Correspondences, MinEigenvalue
   Status = 6,     // State, DroppedScans, OverBudgetScans
   Timing = 7,     // ProcessingTime, Latency
+  RadarHealth = 8,  // RadarHealth, Transmitting, WorstField, EncoderErrors, HottestTemp
+  RadarRates = 9,   // Rotation, ExpectedRotation, PacketRate, ExpectedPacketRate
 };
-inline constexpr std::size_t kMessageCount = 8;
+inline constexpr std::size_t kMessageCount = 10;
 inline constexpr std::int64_t kCycleTimeMs = 250;
 
 // Message name as in the DBC ("CFEAR_Time").
@@ -46,6 +48,18 @@ enum class State : std::uint8_t {
   NotAvailable = 15,
 };
 const char* to_string(State state) noexcept;
+
+// The radar's own health (Navtech Health message, type 40): the worst HealthInfo status.
+// Unknown: the radar never sent Health, or not recently (not a fault in itself).
+enum class RadarHealth : std::uint8_t { Unhealthy = 0, Warning = 1, Healthy = 2, Unknown = 3 };
+const char* to_string(RadarHealth health) noexcept;
+// Which HealthInfo is the worst (WorstField signal); same order as the Health message.
+enum class HealthField : std::uint8_t {
+  DieTemperature = 0, SocTemperature = 1, VcoTemperature = 2, AmbientTemperature = 3,
+  Rotation = 4, PacketRate = 5, RfHealthCheck = 6, MotorCurrent = 7,
+};
+inline constexpr std::uint8_t kHealthFieldCount = 8;
+const char* to_string(HealthField field) noexcept;
 
 // One consistent set, as produced per scan. SI units; NaN / nullopt = "not available".
 struct OdometrySet {
@@ -69,6 +83,16 @@ struct OdometrySet {
   std::uint16_t over_budget_scans = 0;
   double processing_time_s = kNa;        // per scan (wire: 0.01 ms)
   double latency_s = kNa;                // radar stamp to CAN transmission (wire: 0.1 ms, 0 .. 9e9 s)
+  // The radar's Health (CFEAR_RadarHealth, CFEAR_RadarRates), latest message; sent with every set.
+  RadarHealth radar_health = RadarHealth::Unknown;
+  std::optional<bool> radar_transmitting;
+  std::optional<HealthField> radar_worst_field;
+  std::optional<std::uint32_t> radar_encoder_errors;  // (wire: u16, saturating)
+  double radar_hottest_c = kNa;               // hottest of the four temperatures (wire: 0.1 C)
+  double radar_rotation_hz = kNa;             // measured by the radar (wire: 0.01 Hz)
+  double radar_expected_rotation_hz = kNa;
+  double radar_packet_rate = kNa;             // azimuth packets per second (wire: 2 /s)
+  double radar_expected_packet_rate = kNa;
 };
 
 // ---- the signal table (drives the packer; the DBC test checks it against cfear.dbc) --------

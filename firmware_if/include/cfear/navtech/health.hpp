@@ -85,6 +85,7 @@ std::size_t health_size(const Health& health) noexcept;
 struct HealthSummary {
   HealthStatus worst = HealthStatus::Unknown;  // worst status over the HealthInfos present
   const char* worst_name = nullptr;            // which HealthInfo is worst (nullptr: none present)
+  int worst_index = -1;                        // its index in Health::infos(), -1: none
   std::optional<bool> transmitting;
   std::optional<float> rotation_hz;            // rotation.value
   std::optional<float> expected_rotation_hz;   // expectedrotation / 1000
