@@ -19,6 +19,17 @@ else()
   target_compile_definitions(test_hil_uml PRIVATE CFEARD="")
 endif()
 
+# Radar health (serve's health fault switches -> cfeard -> vcan0 and STATUS=), inside UML.
+if(TARGET cfeard)
+  cfear_add_test(test_hil_radar_health
+    SOURCES test_hil_radar_health.cpp
+    LIBS cfear::firmware_if cfear::can_drivers
+    LABELS hil TIMEOUT 460)
+  target_compile_definitions(test_hil_radar_health PRIVATE
+    HIL_DIR="${CMAKE_CURRENT_SOURCE_DIR}" SERVE_CLI="$<TARGET_FILE:cfear_serve_cli>" CFEARD="$<TARGET_FILE:cfeard>")
+  add_dependencies(test_hil_radar_health cfear_serve_cli cfeard)
+endif()
+
 # End to end on loopback (no UML): needs cfeard, the daemon config loader, the simulator and eval.
 if(TARGET cfeard AND TARGET cfear::sim AND TARGET cfear::eval AND TARGET cfear_daemon_config)
   cfear_add_test(test_e2e_loopback
