@@ -132,17 +132,18 @@ struct Daemon::Impl {
 
   // Logs the radar's health when its verdict changes, and repeats a bad one at most once per
   // log.repeat_interval_ms.
-  void log_radar_health(spdlog::logger& log, RateLimiter& limiter, std::int64_t now) {
+  void log_radar_health(spdlog::logger& log, std::int64_t now) {
     const RadarHealthSnapshot h = radar_health_now(now);
     const int verdict = !h.known ? 0 : h.unhealthy() ? 3 : h.status == cfear::can::RadarHealth::Warning ? 2 : 1;
     const bool bad = verdict >= 2;
-    std::uint64_t suppressed = 0;
+    const auto repeat_ns = static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000;
     if (verdict != last_health_verdict_) {
       last_health_verdict_ = verdict;
-      limiter.allow(0, now, suppressed);  // restart the repeat interval
+      last_health_log_ns_ = now;  // a change is logged at once and restarts the repeat interval
       if (bad) log.warn("radar health: {}", describe(h));
       else log.info("radar health: {}", describe(h));
-    } else if (bad && limiter.allow(0, now, suppressed)) {
+    } else if (bad && now - last_health_log_ns_ >= repeat_ns) {
+      last_health_log_ns_ = now;
       log.warn("radar health: {} (still)", describe(h));
     }
   }
@@ -188,7 +189,6 @@ struct Daemon::Impl {
 
     RateLimiter limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
     RateLimiter stall_limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
-    RateLimiter health_limiter(static_cast<std::int64_t>(config.log.repeat_interval_ms) * 1'000'000);
     const std::int64_t status_ns = static_cast<std::int64_t>(config.supervision.status_interval_ms) * 1'000'000;
     const std::int64_t ping_ns = notifier.watchdog_ns() / 2;
     const std::string input =
@@ -210,7 +210,7 @@ struct Daemon::Impl {
       const std::int64_t now = mono_ns();
       drain_events(shared.rx_events, limiter, log, now);
       drain_events(shared.odometry_events, limiter, log, now);
-      log_radar_health(log, health_limiter, now);
+      log_radar_health(log, now);
       if (now >= next_status) {
         notifier.status(status_line());
         next_status = now + status_ns;
@@ -245,6 +245,7 @@ struct Daemon::Impl {
   Shared shared;
   Notifier notifier;
   int last_health_verdict_ = 0;  // 0 unknown, 1 healthy, 2 warning, 3 unhealthy (log_radar_health)
+  std::int64_t last_health_log_ns_ = 0;
   std::unique_ptr<cfear::gpio::Outputs> gpio;
   std::unique_ptr<Worker> rx, odometry, output;
   std::thread rx_thread, odometry_thread, output_thread;

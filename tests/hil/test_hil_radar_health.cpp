@@ -78,6 +78,14 @@ std::string last_status(const fs::path& notify_log) {
   return last;
 }
 
+// Lines of `log` containing `text`.
+std::size_t count_lines(const std::string& log, const std::string& text) {
+  std::size_t n = 0;
+  std::istringstream in(log);
+  for (std::string line; std::getline(in, line);) n += line.find(text) != std::string::npos;
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("inside UML, cfeard publishes the radar's health on vcan0 and in STATUS= for every health fault") {
@@ -101,6 +109,7 @@ TEST_CASE("inside UML, cfeard publishes the radar's health on vcan0 and in STATU
     INFO("scenario " << sc.name << "\ncfeard log:\n" << hil::read_text(dir / "cfeard.log") << "\nserve log:\n"
                      << hil::read_text(dir / "serve.log"));
     CHECK(hil::read_text(dir / "cfeard.rc") == "0\n");
+    const std::string log = hil::read_text(dir / "cfeard.log");
     std::size_t bad = 0;
     const auto d = hil::decode(hil::read_candump(dir / "can.log", &bad));
     CHECK(bad == 0);
@@ -131,7 +140,14 @@ TEST_CASE("inside UML, cfeard publishes the radar's health on vcan0 and in STATU
       CHECK(last.radar_packet_rate == Approx(1600).margin(1));
       CHECK(last.radar_hottest_c == Approx(52.0).margin(0.05));  // serve's SoC temperature
       CHECK_THAT(status, Catch::Contains("radar-health=HEALTHY"));
+      CHECK(count_lines(log, "radar health: HEALTHY") == 1);  // logged when it changes, not per message
+      CHECK(count_lines(log, "warning radar health") == 0);
     } else if (sc.name == "unhealthy") {
+      // Logged at the change, then repeated at most every repeat_interval_ms (5 s) over ~10 s.
+      const std::size_t warnings = count_lines(log, "warning radar health: UNHEALTHY");
+      CHECK(warnings >= 1);
+      CHECK(warnings <= 3);
+      CHECK(count_lines(log, "radar health: UNHEALTHY") == warnings);
       CHECK(last.radar_health == can::RadarHealth::Unhealthy);
       REQUIRE(last.radar_worst_field.has_value());
       CHECK(*last.radar_worst_field == can::HealthField::DieTemperature);
