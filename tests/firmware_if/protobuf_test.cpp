@@ -226,6 +226,18 @@ TEST_CASE("the bin size comes from the protobuf when present, and a disagreement
   CHECK(b.metres == static_cast<double>(0.0595238F));
   CHECK_FALSE(b.disagrees);
 
+  // A protobuf that says exactly what the fixed bytes say (as a float can): the double of the
+  // fixed bytes, not the float's 0.04379999...
+  Configuration cts;
+  cts.bin_size = 438;
+  ConfigurationData same;
+  same.range_resolution_metres = 0.0438F;
+  const BinSize s = resolve_bin_size(cts, &same);
+  CHECK(s.source == BinSizeSource::Protobuf);
+  CHECK(s.metres == 438 * 1e-4);
+  CHECK(s.metres != static_cast<double>(0.0438F));
+  CHECK_FALSE(s.disagrees);
+
   fixed.bin_size = 596;  // 0.0596 m is not 0.0595238 m rounded to 0.1 mm
   CHECK(resolve_bin_size(fixed, &d).disagrees);
   fixed.bin_size = 438;

@@ -190,8 +190,11 @@ BinSize resolve_bin_size(const Configuration& fixed, const ConfigurationData* da
   // carries ~7 significant digits; 1e-3 of a step covers its error at any sane bin size.
   constexpr double kStep = 1e-4;
   out.disagrees = std::abs(exact - out.metres) > 0.5 * kStep * (1.0 + 1e-3);
-  out.metres = exact;
   out.source = BinSizeSource::Protobuf;
+  // A float cannot hold 0.0438 exactly: when the protobuf's value is the float nearest to the
+  // fixed bytes' one, both say the same and the fixed bytes' double is the better reading (so
+  // a radar that sends both agrees with one that sends only the fixed bytes, to the last bit).
+  if (static_cast<float>(out.metres) != pb) out.metres = exact;
   return out;
 }
 

@@ -82,6 +82,8 @@ struct BinSize {
 };
 
 // The protobuf's rangeresolutionmetres when present, finite and > 0; else the fixed bytes.
+// When the protobuf's float is the float nearest to bin_size * 1e-4 (they say the same), the
+// value is bin_size * 1e-4 in double precision; the source is still Protobuf.
 BinSize resolve_bin_size(const Configuration& fixed, const ConfigurationData* data) noexcept;
 
 // ---- one configuration message, read in full --------------------------------------------------
