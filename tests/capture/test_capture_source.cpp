@@ -275,6 +275,11 @@ bool any_note(const CaptureSource& src, const std::string& text) {
     if (n.find(text) != std::string::npos) return true;
   return false;
 }
+bool any_info(const CaptureSource& src, const std::string& text) {
+  for (const auto& n : src.radar_info())
+    if (n.find(text) != std::string::npos) return true;
+  return false;
+}
 }  // namespace
 
 TEST_CASE("a capture holding the ConfigurationData protobuf replays with its exact bin size and notes the radar") {
@@ -288,10 +293,11 @@ TEST_CASE("a capture holding the ConfigurationData protobuf replays with its exa
   CHECK(scans[0].range_resolution_m == static_cast<double>(0.0595238F));
   CHECK(src->sensor().range_resolution_m == static_cast<double>(0.0595238F));
   CHECK(src->sensor().model == "CIR204-H");
-  CHECK(any_note(*src, "model CIR204-H"));
-  CHECK(any_note(*src, "serial SN42"));
-  CHECK(any_note(*src, "from the protobuf rangeresolutionmetres"));
-  CHECK_FALSE(any_note(*src, "vs bin_size"));
+  CHECK(any_info(*src, "model CIR204-H"));
+  CHECK(any_info(*src, "serial SN42"));
+  CHECK(any_info(*src, "from the protobuf rangeresolutionmetres"));
+  CHECK(src->radar_info().size() == 1);  // one configuration, noted once
+  CHECK(src->notes().empty());           // nothing wrong
 }
 
 TEST_CASE("a capture whose protobuf disagrees with the fixed bytes is noted, and the protobuf wins") {

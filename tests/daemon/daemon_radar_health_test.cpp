@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "cfear/daemon/config.hpp"
 #include "cfear/navtech/configuration_data.hpp"
@@ -90,7 +91,8 @@ TEST_CASE("radar Health reaches CAN, STATUS and the GPIO fault rule; no Health i
   std::atomic<int> phase{0};  // 0: no health yet, 1: healthy, 2: unhealthy
   std::atomic<bool> asked{false};
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
-  FakeRadar radar([&](RadarSession& r) {
+  // The script reads the daemon's counters: the radar (its thread) must end before the daemon.
+  auto radar = std::make_unique<FakeRadar>([&](RadarSession& r) {
     if (!r.send_configuration(FakeRadar::configuration(w))) return;
     if (!r.wait_commands({nt::MessageType::StartFftData, nt::MessageType::StartHealthMsgs})) return;
     asked = true;
@@ -102,7 +104,7 @@ TEST_CASE("radar Health reaches CAN, STATUS and the GPIO fault rule; no Health i
       if (!r.wait_alive([&] { return daemon.load()->counters().scans_seen() >= want; }, 30000)) return;
     }
   });
-  auto config = parse_config(test_config_text(radar.port(), log, "[gpio]\nfault_on_radar_unhealthy = true\n"));
+  auto config = parse_config(test_config_text(radar->port(), log, "[gpio]\nfault_on_radar_unhealthy = true\n"));
   cfear::gpio::FakeOutputs gpio;
   cfear::daemon::DaemonOptions options;
   options.gpio = &gpio;
@@ -122,6 +124,7 @@ TEST_CASE("radar Health reaches CAN, STATUS and the GPIO fault rule; no Health i
     CHECK_THAT(d->status_line(), Catch::Contains("worst DIE_TEMPERATURE"));
     CHECK(wait_for([&] { return gpio.fault(); }, 2000));  // the rule: an UNHEALTHY radar asserts the fault
     CHECK(d.counters().health_rejected.load() == 0);
+    radar.reset();
     CHECK(d.stop() == 0);
   }
   const DecodedLog decoded = decode_candump(log);
@@ -149,7 +152,7 @@ TEST_CASE("radar Health reaches CAN, STATUS and the GPIO fault rule; no Health i
 TEST_CASE("with fault_on_radar_unhealthy off, an unhealthy radar does not assert the fault line") {
   const SyntheticWorld w;
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
-  FakeRadar radar([&](RadarSession& r) {
+  auto radar = std::make_unique<FakeRadar>([&](RadarSession& r) {
     if (!r.send_configuration(FakeRadar::configuration(w))) return;
     if (!r.wait_commands({nt::MessageType::StartFftData, nt::MessageType::StartHealthMsgs})) return;
     wait_for([&] { return daemon.load() != nullptr; }, 5000);
@@ -162,10 +165,11 @@ TEST_CASE("with fault_on_radar_unhealthy off, an unhealthy radar does not assert
   cfear::gpio::FakeOutputs gpio;
   cfear::daemon::DaemonOptions options;
   options.gpio = &gpio;
-  RunningDaemon d(parse_config(test_config_text(radar.port(), "")), std::move(options));
+  RunningDaemon d(parse_config(test_config_text(radar->port(), "")), std::move(options));
   daemon.store(&*d);
   REQUIRE(wait_for([&] { return d.counters().processed.load() >= 4 && d.counters().health_messages.load() >= 4; },
                    60000));
   CHECK_THAT(d->status_line(), Catch::Contains("radar-health=UNHEALTHY"));
   CHECK(wait_for([&] { return !gpio.fault(); }, 3000));
+  radar.reset();  // before the daemon its script reads
 }

@@ -130,6 +130,7 @@ ReplaySummary run_replay(const ReplayOptions& options, std::ostream& log) {
   writer.flush();
   progress.finish(summary.scans + summary.dropped, summary, last);
   if (const auto* c = dynamic_cast<const capture::CaptureSource*>(source.get())) {
+    for (const std::string& info : c->radar_info()) log << "replay: " << info << '\n';
     for (const std::string& note : c->notes()) log << "replay: note: " << note << '\n';
     const capture::CaptureStats st = c->stats();
     log << "replay: capture (" << capture::to_string(c->format()) << "): " << st.rotations.scans << " scans, "

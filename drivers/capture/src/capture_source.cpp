@@ -104,9 +104,9 @@ void CaptureSource::apply_configuration(const datasets::SensorInfo& sensor) {
   collect(assembler_->set_geometry(g));
 }
 
-// What cfeard logs for a configuration (ring_feeder.cpp), as notes: the radar's identity and
-// the bin size's source when they change (captures that hold the protobuf), and any problem
-// with the protobuf.
+// What cfeard logs for a configuration (ring_feeder.cpp): any problem with the protobuf as a
+// note; the radar's identity and the bin size's source, when they change (captures that hold
+// the protobuf), as radar_info.
 void CaptureSource::note_configuration(const nt::Configuration& c, const nt::ConfigurationReading& reading) {
   char text[160];
   if (reading.protobuf_error != cfear::protobuf::Error::None) {
@@ -126,7 +126,7 @@ void CaptureSource::note_configuration(const nt::Configuration& c, const nt::Con
                 nt::to_string(reading.bin_size.source));
   summary += text;
   if (summary != last_configuration_note_) {
-    notes_.push_back(summary);
+    radar_info_.push_back(summary);
     last_configuration_note_ = summary;
   }
 }

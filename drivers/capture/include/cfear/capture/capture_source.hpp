@@ -82,6 +82,10 @@ class CaptureSource final : public datasets::RadarSource {
   // Things a user should know about the replay: a truncated file, an assumed configuration,
   // a configuration change. Grows while reading.
   const std::vector<std::string>& notes() const noexcept { return notes_; }
+  // What the capture's ConfigurationData protobuf says about the radar, and where the bin size
+  // came from ("radar: model …; bin size … m from the protobuf rangeresolutionmetres"), once per
+  // change; empty for captures without the protobuf. Information, not problems (those are notes()).
+  const std::vector<std::string>& radar_info() const noexcept { return radar_info_; }
 
  private:
   enum class Event { None, Configured, ScanReady, End };
@@ -108,6 +112,7 @@ class CaptureSource final : public datasets::RadarSource {
   std::span<const std::uint8_t> pending_;  // bytes of the current chunk not yet fed
   std::vector<std::uint8_t> row8_;         // 16-bit bins scaled to 8 bits
   std::vector<std::string> notes_;
+  std::vector<std::string> radar_info_;
   std::string last_configuration_note_;  // identity + bin size source, noted when it changes
   CaptureStats stats_;
 };
