@@ -142,7 +142,7 @@ class RxWorker final : public Worker {
     return std::min(batch_slice_ms_, static_cast<int>(std::ceil(ms)) + kWakeSlackMs);
   }
 
-  // A configuration was accepted: ask the radar for FFT data.
+  // A configuration was accepted: ask the radar for FFT data (and its Health messages).
   void start_streaming() {
     std::uint8_t start[nt::kHeaderSize];
     const std::size_t n = nt::encode_start_fft_data(start);
@@ -150,6 +150,15 @@ class RxWorker final : public Worker {
       s_.rx_event(Event::make(EventKind::Disconnected, 0, 0, client_.error()));
       client_.close();
       return;
+    }
+    if (cfg_.request_health) {
+      std::uint8_t health[nt::kHeaderSize];
+      const std::size_t h = nt::encode_empty(health, nt::MessageType::StartHealthMsgs);
+      if (!client_.send_all({health, h}, 1000)) {
+        s_.rx_event(Event::make(EventKind::Disconnected, 0, 0, client_.error()));
+        client_.close();
+        return;
+      }
     }
     state(RadarState::Streaming);
   }

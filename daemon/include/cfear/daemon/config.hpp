@@ -26,6 +26,8 @@ struct RadarConfig {
   // rx wakes once this many bytes are queued (or the rotation's last packet is in); 0 = on
   // every packet
   std::uint32_t receive_batch_bytes = 1U << 20;
+  bool request_health = true;               // send start_health_msgs (23) with start_fft_data
+  std::uint32_t health_timeout_ms = 5000;   // no Health for this long: radar health unknown
 
   bool from_capture() const noexcept { return source == "capture"; }
   // capture_speed 0: nothing may be dropped for being late (rx waits for ring space).
@@ -70,6 +72,7 @@ struct GpioConfig {
   std::string chip = "gpiochip0";
   std::int32_t heartbeat_line = -1;  // -1: unused
   std::int32_t fault_line = -1;      // -1: unused; active-low, open-drain
+  bool fault_on_radar_unhealthy = false;  // also assert the fault while the radar reports UNHEALTHY / not transmitting
 };
 
 struct RealtimeConfig {
