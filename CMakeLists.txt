@@ -14,6 +14,7 @@ option(CFEAR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
+include(cmake/version.cmake)
 include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

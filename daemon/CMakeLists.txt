@@ -28,6 +28,7 @@ add_library(cfear_daemon
   src/notify.cpp
   src/logging.cpp
   src/pose_file.cpp
+  src/summary.cpp
 )
 add_library(cfear::daemon ALIAS cfear_daemon)
 target_include_directories(cfear_daemon PUBLIC
@@ -35,11 +36,11 @@ target_include_directories(cfear_daemon PUBLIC
 target_link_libraries(cfear_daemon
   PUBLIC cfear_daemon_config cfear::assembly cfear_spsc_ring cfear::core cfear::firmware_if
          cfear_can_drivers cfear_gpio cfear_navtech_client cfear::capture Threads::Threads
-  PRIVATE spdlog::spdlog PkgConfig::SYSTEMD)
+  PRIVATE spdlog::spdlog PkgConfig::SYSTEMD cfear_version)
 cfear_warnings(cfear_daemon)
 
 add_executable(cfeard src/main.cpp)
-target_link_libraries(cfeard PRIVATE cfear_daemon spdlog::spdlog)
+target_link_libraries(cfeard PRIVATE cfear_daemon spdlog::spdlog cfear_version)
 cfear_warnings(cfeard)
 
 add_subdirectory(bench)

@@ -13,6 +13,7 @@
 #include "cfear/capture/capture_source.hpp"
 #include "cfear/daemon/events.hpp"
 #include "cfear/daemon/notify.hpp"
+#include "cfear/version.hpp"
 #include "shared.hpp"
 
 namespace cfear::daemon {
@@ -174,7 +175,8 @@ struct Daemon::Impl {
                           config.radar.capture_speed > 0 ? fmt::format("{}x real time", config.radar.capture_speed)
                                                          : std::string("full speed"))
             : fmt::format("radar {}:{}", config.radar.address, config.radar.port);
-    log.info("cfeard started: {}, preset {}, {} CAN sink(s), watchdog {}", input, config.estimator.preset,
+    log.info("cfeard {} ({}) started: {}, preset {}, {} CAN sink(s), watchdog {}", kVersion, kSourceRevision, input,
+             config.estimator.preset,
              config.can.sinks.size(), ping_ns > 0 ? ms(notifier.watchdog_ns()) : std::string("off"));
     // Up and publishing status: the radar's presence is a state, not a start condition.
     notifier.status(status_line());
@@ -197,6 +199,7 @@ struct Daemon::Impl {
       }
       if (ping_ns > 0 && now >= next_ping) {
         if (const char* name = stalled(now)) {
+          shared.counters.supervisor_stalls.fetch_add(1, std::memory_order_relaxed);
           std::uint64_t suppressed = 0;
           if (stall_limiter.allow(0, now, suppressed))
             log.error("{} thread stalled for more than {} ms: withholding the watchdog ping", name,

@@ -2,8 +2,11 @@
 //   cfeard                      built-in defaults (see config/cfeard.toml)
 //   cfeard --config FILE        run with FILE
 //   cfeard --check-config FILE  validate FILE and exit (0, or 78 with the error)
+//   cfeard --version            version and source revision, exit 0
+//   --summary-json FILE         at exit, write the counters as JSON (batch jobs, the soak test)
 // Exit codes: 0 clean stop (SIGTERM/SIGINT), 78 configuration error or a configured feature
-// the system does not permit (EX_CONFIG: systemd should not restart), 1 anything else.
+// the system does not permit (EX_CONFIG: systemd should not restart), 1 anything else
+// (a capture that turned corrupt part-way, a fatal runtime error).
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +17,8 @@
 #include "cfear/daemon/config.hpp"
 #include "cfear/daemon/daemon.hpp"
 #include "cfear/daemon/logging.hpp"
+#include "cfear/daemon/summary.hpp"
+#include "cfear/version.hpp"
 
 namespace {
 
@@ -25,8 +30,12 @@ extern "C" void on_signal(int) {
 
 int usage(const char* argv0, int code) {
   std::fprintf(code == 0 ? stdout : stderr,
-               "usage: %s [--config FILE] | --check-config FILE | --help\n"
-               "Real-time CFEAR radar odometry daemon: Navtech radar (TCP) -> pose/velocity on CAN.\n",
+               "usage: %s [--config FILE] [--summary-json FILE] | --check-config FILE | --version | --help\n"
+               "Real-time CFEAR radar odometry daemon: Navtech radar (TCP) -> pose/velocity on CAN.\n"
+               "  --summary-json FILE  at exit, write every counter as one JSON object to FILE\n"
+               "Exit status: 0 stopped by SIGTERM/SIGINT (or a capture fully replayed); 78 configuration\n"
+               "error or a configured feature the system does not permit (do not restart); 1 other failure\n"
+               "(a capture corrupt part-way, a fatal runtime error).\n",
                argv0);
   return code;
 }
@@ -35,11 +44,19 @@ int usage(const char* argv0, int code) {
 
 int main(int argc, char** argv) {
   using namespace cfear::daemon;
-  std::string config_path;
+  std::string config_path, summary_path;
   bool check_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") return usage(argv[0], 0);
+    if (arg == "--version") {
+      std::printf("cfeard %s (%s, %s)\n", cfear::kVersion, cfear::kSourceRevision, cfear::kBuildType);
+      return 0;
+    }
+    if (arg == "--summary-json" && i + 1 < argc) {
+      summary_path = argv[++i];
+      continue;
+    }
     if ((arg == "--config" || arg == "--check-config") && i + 1 < argc) {
       config_path = argv[++i];
       check_only = check_only || arg == "--check-config";
@@ -73,6 +90,12 @@ int main(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN);
     const int rc = daemon.run();
     g_daemon = nullptr;
+    if (!summary_path.empty()) {
+      if (const std::string err = write_summary_json(daemon.counters(), summary_path); !err.empty()) {
+        spdlog::error("--summary-json: {}", err);
+        return rc == 0 ? 1 : rc;
+      }
+    }
     return rc;
   } catch (const StartError& e) {
     spdlog::critical("cannot start: {}", e.what());

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 
 #include "cfear/can/packer.hpp"
 #include "shared.hpp"
@@ -17,6 +19,7 @@ namespace cc = cfear::can;
 constexpr std::int64_t kWaitNs = 20'000'000;  // idle wake-up: status sets, sink service, heartbeat
 constexpr std::int64_t kCycleNs = cc::kCycleTimeMs * 1'000'000;
 constexpr std::int64_t kServiceNs = 100'000'000;
+constexpr std::size_t kPoseFileKey = 63;  // rate-limiter key: the last one, apart from the sinks' indices
 
 // Latency histogram: 10 us buckets up to 100 ms, one overflow bucket.
 class LatencyHistogram {
@@ -122,12 +125,22 @@ class OutputWorker final : public Worker {
     s_.counters.latency_p99_ns.store(latency_.percentile(0.99), std::memory_order_relaxed);
     s_.counters.latency_max_ns.store(latency_.max(), std::memory_order_relaxed);
     bump(s_.counters.sets_published);
-    if (res_.pose_file) res_.pose_file->write(r.stamp_ns, r.pose);
+    if (res_.pose_file && !res_.pose_file->write(r.stamp_ns, r.pose)) pose_file_error(done, errno);
     heartbeat_ = !heartbeat_;
     res_.gpio->set_heartbeat(heartbeat_);
     last_state_ = set.state;
     last_set_ns_ = done;
     update_fault(done);
+  }
+
+  // The pose file is for test benches: a full disk must not stop the CAN output. Counted, and
+  // logged at most once per log.repeat_interval_ms.
+  void pose_file_error(std::int64_t now, int err) {
+    bump(s_.counters.pose_file_errors);
+    std::uint64_t suppressed = 0;
+    if (limiter_.allow(kPoseFileKey, now, suppressed))
+      spdlog::warn("pose file: cannot write: {}{}", std::strerror(err),
+                   suppressed ? fmt::format(" ({} similar suppressed)", suppressed) : std::string());
   }
 
   void status_only(std::int64_t now) {

@@ -16,16 +16,21 @@ PoseFile::~PoseFile() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
-void PoseFile::write(std::int64_t stamp_ns, const cfear::Pose2& p) noexcept {
+bool PoseFile::write(std::int64_t stamp_ns, const cfear::Pose2& p) noexcept {
   const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  int n = 0;
   if (format_ == Format::Tum) {
     // Full precision (as `cfear replay` writes), so replays can be compared pose for pose.
-    std::fprintf(file_, "%lld.%09lld %.12g %.12g 0 0 0 %.12g %.12g\n", static_cast<long long>(stamp_ns / 1'000'000'000),
+    n = std::fprintf(file_, "%lld.%09lld %.12g %.12g 0 0 0 %.12g %.12g\n", static_cast<long long>(stamp_ns / 1'000'000'000),
                  static_cast<long long>(stamp_ns % 1'000'000'000), p.x, p.y, std::sin(p.yaw / 2), std::cos(p.yaw / 2));
   } else {
-    std::fprintf(file_, "%.12g %.12g 0 %.12g %.12g %.12g 0 %.12g 0 0 1 0\n", c, -s, p.x, s, c, p.y);
+    n = std::fprintf(file_, "%.12g %.12g 0 %.12g %.12g %.12g 0 %.12g 0 0 1 0\n", c, -s, p.x, s, c, p.y);
   }
-  std::fflush(file_);
+  // Clear the stream's error flag so that later lines are tried again once there is space (the
+  // line that failed may be lost: the caller counts it).
+  const bool ok = n > 0 && std::fflush(file_) == 0;
+  if (!ok) std::clearerr(file_);
+  return ok;
 }
 
 }  // namespace cfear::daemon

@@ -33,3 +33,4 @@ if(TARGET cfear::capture)
                  LIBS cfear_daemon cfear::capture cfear::assembly cfear::firmware_if cfear::core Threads::Threads
                  LABELS concurrency TIMEOUT 300)
 endif()
+cfear_add_test(daemon_pose_file_test SOURCES pose_file_test.cpp LIBS cfear_daemon LABELS unit)

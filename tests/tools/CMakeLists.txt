@@ -40,3 +40,15 @@ cfear_add_test(test_eval_real_ground_truth
   LABELS integration
   NO_DISCOVER)
 target_include_directories(test_eval_real_ground_truth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The tools as batch jobs: --version, exit status per failure class, summaries (issue 14).
+if(TARGET cfeard AND TARGET cfear_sim)
+  cfear_add_test(test_batch_cli
+    SOURCES test_batch_cli.cpp
+    LIBS cfear_version
+    LABELS integration TIMEOUT 120)
+  target_include_directories(test_batch_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_batch_cli PRIVATE CFEAR_CLI_PATH="$<TARGET_FILE:cfear>"
+                             CFEARD_PATH="$<TARGET_FILE:cfeard>")
+  add_dependencies(test_batch_cli cfear cfeard)
+endif()

@@ -23,7 +23,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can_decode_command.cpp AND TARGET cfear_ca
 endif()
 
 add_executable(cfear main.cpp)
-target_link_libraries(cfear PRIVATE cfear_cli)
+target_link_libraries(cfear PRIVATE cfear_cli cfear_version)
 if(TARGET cfear_sim)
   target_link_libraries(cfear PRIVATE cfear_sim)
   target_compile_definitions(cfear PRIVATE CFEAR_HAVE_SIM=1)

@@ -22,6 +22,7 @@ namespace {
 struct CanDecodeArgs {
   std::string log = "-";
   std::string out;
+  std::string json;
   std::uint32_t base_id = 0x300;
   bool extended = false;
 };
@@ -92,6 +93,17 @@ int run(const CanDecodeArgs& a) {
                 static_cast<unsigned>(last.over_budget_scans), last_pose.x_m, last_pose.y_m,
                 last_pose.yaw_rad * 180.0 / std::numbers::pi);
   }
+  if (!a.json.empty()) {
+    std::ofstream j(a.json);
+    const auto u = [](std::uint64_t v) { return std::to_string(v); };
+    j << "{\"lines\": " << u(lines) << ", \"unparsed\": " << u(unparsed) << ", \"frames\": " << u(s.frames)
+      << ", \"accepted\": " << u(s.accepted) << ", \"counter_errors\": " << u(s.counter_errors)
+      << ", \"bad_crc\": " << u(s.bad_crc) << ", \"bad_length\": " << u(s.bad_length)
+      << ", \"not_ours\": " << u(s.not_ours) << ", \"sets_complete\": " << u(s.sets_complete)
+      << ", \"sets_incomplete\": " << u(s.sets_incomplete) << ", \"sets_invalid\": " << u(s.sets_invalid)
+      << ", \"sets\": " << u(poses) << "}\n";
+    if (!j.flush()) throw std::runtime_error("cannot write '" + a.json + "'");
+  }
   // A log with frames but no clean set means the contract was broken somewhere: fail loudly.
   return s.frames > 0 && poses == 0 ? 2 : 0;
 }
@@ -105,6 +117,7 @@ void add_can_decode_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "Write each complete set's pose here (TUM format)");
   cmd->add_option("--base-id", args->base_id, "Base CAN identifier of the message set")->capture_default_str();
   cmd->add_flag("--extended", args->extended, "29-bit identifiers");
+  cmd->add_option("--json", args->json, "Also write the printed counts as one JSON object to this file");
   cmd->callback([args] {
     int rc = 0;
     try {

@@ -76,5 +76,6 @@ inline constexpr const char* kKittiPoses = "poses_kitti.txt";
 inline constexpr const char* kKittiTimes = "times.txt";
 inline constexpr const char* kTumPoses = "poses_tum.txt";
 inline constexpr const char* kScanCsv = "scans.csv";
+inline constexpr const char* kSummaryJson = "summary.json";  // written by the command (replay_command.cpp)
 
 }  // namespace cfear::cli

@@ -1,6 +1,9 @@
 // `cfear replay`: command-line options -> ReplayOptions -> run_replay.
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -36,6 +39,20 @@ void print_parameters(const Config& config) {
   }
 }
 
+// The closing line's figures for batch jobs (one JSON object; keys as ReplaySummary's members).
+void write_summary_json(const ReplaySummary& s, const std::filesystem::path& file) {
+  std::ofstream out(file);
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "{\"scans\": %zu, \"dropped\": %zu, \"resets\": %zu, \"ok\": %zu, \"initialising\": %zu, "
+                "\"degraded\": %zu, \"prediction_only\": %zu, \"invalid_input\": %zu, \"median_total_ms\": %.6g, "
+                "\"wall_s\": %.6g}\n",
+                s.scans, s.dropped, s.resets, s.ok, s.initialising, s.degraded, s.prediction_only, s.invalid_input,
+                s.median_total_ms, s.wall_s);
+  out << text;
+  if (!out.flush()) throw ReplayError(file.string() + ": cannot write");
+}
+
 }  // namespace
 
 void add_replay_command(CLI::App& app) {
@@ -45,8 +62,9 @@ void add_replay_command(CLI::App& app) {
   cmd->footer(
       "Writes into --out: poses_kitti.txt (one 3x4 pose per scan), times.txt (its stamps, s),\n"
       "poses_tum.txt (stamp x y z qx qy qz qw) and scans.csv (per-scan status, counts, quality,\n"
-      "timings). Poses are the sensor's at each scan's mid-sweep time. Exit status 0 on success,\n"
-      "1 for bad input or options.");
+      "timings), and summary.json (the closing line's figures, machine-readable). Poses are the\n"
+      "sensor's at each scan's mid-sweep time. Exit status 0 on success, 1 for bad input data or an\n"
+      "unwritable output, 64 for a usage error.");
 
   auto set_source = [options](DatasetKind kind) {
     return [options, kind](const std::string& path) {
@@ -134,6 +152,7 @@ void add_replay_command(CLI::App& app) {
                    "prediction-only %zu, invalid %zu, dropped %zu -> %s\n",
                    s.scans, s.wall_s, s.median_total_ms, s.ok, s.initialising, s.degraded, s.prediction_only,
                    s.invalid_input, s.dropped, options->out_dir.c_str());
+      write_summary_json(s, std::filesystem::path(options->out_dir) / kSummaryJson);
     } catch (const std::exception& e) {
       std::cerr << "cfear replay: error: " << e.what() << '\n';
       throw CLI::RuntimeError(1);

@@ -35,6 +35,7 @@ struct Client {
   nt::StreamDecoder decoder{nt::StreamDecoder::Limits::server()};
   bool streaming = false;
   bool dead = false;
+  std::uint64_t last_scan = 0;  // scan_id of the last FFT packet it was sent (scans_delivered)
   std::vector<std::uint8_t> queue;  // bytes a previous send() could not take
   std::size_t queue_sent = 0;
   Clock::time_point next_keep_alive;
@@ -74,6 +75,8 @@ struct FakeRadar::Impl {
   std::int64_t wall_base_ns = 0;  // restamp: wall clock at slot 0
   std::int64_t loop_offset_ns = 0, pass_first_stamp = 0, last_stamp = 0;
   std::uint16_t sweep = 0;
+  std::uint64_t scan_id = 0;      // scans loaded so far: the current scan's number (1-based)
+  std::int64_t clock_step_ns = 0;  // clock-step fault, once applied
   Packetizer packetizer;
   std::vector<std::uint8_t> held;  // reorder fault: a packet waiting for its successor
   bool holding = false;
@@ -227,6 +230,7 @@ struct FakeRadar::Impl {
         if (scan.restart) sweep = static_cast<std::uint16_t>(sweep + 32768);
         ++pass_scans;
         ++stats.scans;
+        ++scan_id;
         row = 0;
         return true;
       }
@@ -267,10 +271,22 @@ struct FakeRadar::Impl {
       sweep = 0;
       ++stats.faults_injected;
     }
+    if (f.clock_step_at == k) {
+      clock_step_ns = f.clock_step_ms * 1'000'000;
+      log("fault: radar clock stepped by " + std::to_string(f.clock_step_ms) + " ms at packet " + std::to_string(k));
+      ++stats.faults_injected;
+    }
     std::int64_t stamp = scan.stamp_ns[row] + loop_offset_ns;
     last_stamp = scan.stamp_ns[row];
     if (o.restamp)
       stamp = wall_base_ns + static_cast<std::int64_t>(slot) * slot_period.count();
+    stamp += clock_step_ns;
+    for (auto& c : clients) {
+      if (c->streaming && !c->dead && c->last_scan != scan_id) {
+        c->last_scan = scan_id;
+        ++stats.scans_delivered;
+      }
+    }
     const auto msg = packetizer.fft(scan, row, sweep++, stamp);
     ++row;
     ++slot;
@@ -424,7 +440,10 @@ FakeRadarStats FakeRadar::run(const std::atomic<bool>& stop) {
     }
     if (fds[0].revents & POLLIN) m.accept_clients(now);
   }
-  for (auto& c : m.clients) m.close_client(*c, "server stopping");
+  for (auto& c : m.clients) {
+    m.flush_queue(*c);  // what the socket takes now: a stopping radar's last packets still arrive
+    m.close_client(*c, "server stopping");
+  }
   m.reap();
   return m.stats;
 }

@@ -28,7 +28,23 @@ struct ServeArgs {
   std::uint64_t sim_seed = 1;
   double sim_length_m = 300.0, sim_duration_s = 0.0;
   std::string port_file;
+  std::string stats_json;
 };
+
+void write_stats_json(const FakeRadarStats& s, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("--stats-json " + path + ": cannot write");
+  const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  std::fprintf(f,
+               "{\"scans\": %llu, \"scans_delivered\": %llu, \"packets\": %llu, \"keep_alives\": %llu, "
+               "\"bytes_sent\": %llu, \"clients_accepted\": %llu, \"clients_refused\": %llu, "
+               "\"clients_dropped_slow\": %llu, \"loops\": %llu, \"faults_injected\": %llu}\n",
+               u(s.scans), u(s.scans_delivered), u(s.packets), u(s.keep_alives), u(s.bytes_sent), u(s.clients_accepted),
+               u(s.clients_refused), u(s.clients_dropped_slow), u(s.loops), u(s.faults_injected));
+  if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("--stats-json " + path + ": cannot write");
+}
 
 FakeRadar::SourceFactory make_factory(const ServeArgs& a) {
   int chosen = !a.capture.empty() + !a.oxford.empty() + !a.boreas.empty() + !a.mulran.empty() +
@@ -103,6 +119,9 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--reset-sweep-at", f.reset_sweep_at, "Fault: restart the sweep counter at packet N");
   cmd->add_option("--duplicate-every", f.duplicate_every, "Fault: send every Nth packet twice");
   cmd->add_option("--reorder-every", f.reorder_every, "Fault: swap every Nth packet with the next");
+  cmd->add_option("--clock-step-at", f.clock_step_at, "Fault: step the radar clock at packet N (once) …");
+  cmd->add_option("--clock-step-ms", f.clock_step_ms, "… by this many ms (negative: backwards)");
+  cmd->add_option("--stats-json", args->stats_json, "At the end, write the closing line's counts as JSON to this file");
   cmd->callback([args] {
     try {
       const auto& stop = install_stop_signals();
@@ -122,6 +141,7 @@ void add_serve_command(CLI::App& app) {
                    static_cast<unsigned long long>(s.clients_refused),
                    static_cast<unsigned long long>(s.clients_dropped_slow),
                    static_cast<unsigned long long>(s.faults_injected));
+      if (!args->stats_json.empty()) write_stats_json(s, args->stats_json);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "cfear serve: error: %s\n", e.what());
       throw CLI::RuntimeError(1);

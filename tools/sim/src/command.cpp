@@ -1,6 +1,7 @@
 #include "cfear/sim/command.hpp"
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -42,7 +43,18 @@ struct SimOptions {
   std::uint32_t stats_scans = 0;
   std::string compare;
   bool quiet = false;
+  std::string summary_json;
 };
+
+// The opening line's figures for batch jobs, one JSON object.
+void write_summary(const std::string& path, const Sequence& sequence, const std::string& world, double wall_s) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("--summary-json " + path + ": cannot write");
+  std::fprintf(f, "{\"world\": \"%s\", \"scans\": %zu, \"length_m\": %.3f, \"duration_s\": %.3f, \"wall_s\": %.3f}\n",
+               world.c_str(), sequence.scan_count(), sequence.trajectory().length_m(),
+               static_cast<double>(sequence.trajectory().end_ns() - sequence.trajectory().start_ns()) * 1e-9, wall_s);
+  if (std::fclose(f) != 0) throw std::runtime_error("--summary-json " + path + ": cannot write");
+}
 
 int run(const SimOptions& o) {
   const auto kind = parse_world_kind(o.world);
@@ -99,13 +111,17 @@ int run(const SimOptions& o) {
     }
   }
   if (!o.out.empty()) {
+    // The "\r"-refreshed progress line only on a terminal: redirected into a batch job's log it
+    // would be one endless line. The summary lines before and after are written either way.
+    const bool progress = !o.quiet && isatty(STDERR_FILENO) != 0;
     write_oxford_sequence(sequence, o.out, [&](const WriteProgress& p) {
-      if (o.quiet || (p.done % 20 != 0 && p.done != p.total)) return;
+      if (!progress || (p.done % 20 != 0 && p.done != p.total)) return;
       std::fprintf(stderr, "\rsim: scan %zu/%zu, %.1f s", p.done, p.total, elapsed());
       if (p.done == p.total) std::fprintf(stderr, "\n");
     }, o.jobs);
     if (!o.quiet) std::fprintf(stderr, "sim: wrote %s in %.1f s\n", o.out.c_str(), elapsed());
   }
+  if (!o.summary_json.empty()) write_summary(o.summary_json, *sequence, o.world, elapsed());
   return 0;
 }
 
@@ -146,7 +162,8 @@ void add_sim_command(CLI::App& app) {
   sub->add_option("--stats", opts->stats_scans, "print intensity statistics over this many scans");
   sub->add_option("--compare", opts->compare, "with --stats: a real MulRan ray CSV to compare against")
       ->check(CLI::ExistingFile);
-  sub->add_flag("--quiet", opts->quiet, "no progress on stderr");
+  sub->add_flag("--quiet", opts->quiet, "no progress on stderr (the progress line is only written to a terminal)");
+  sub->add_option("--summary-json", opts->summary_json, "write the run's figures (scans, metres, seconds) as JSON here");
   sub->add_option("--jobs", opts->jobs, "render scans on this many threads (the output is the same for any number)")
       ->check(CLI::Range(1U, 64U));
   sub->callback([opts, sub] {

@@ -36,7 +36,11 @@ struct Counters {
   // output thread
   Counter sets_published{0}, status_sets{0};
   Counter can_frames_written{0}, can_frames_dropped{0}, can_errors{0};
+  Counter pose_file_errors{0};  // pose lines that could not be written (full disk, I/O error)
   std::atomic<std::int64_t> latency_p50_ns{0}, latency_p99_ns{0}, latency_max_ns{0};
+
+  // supervisor: watchdog checks that found a thread without a heartbeat (ping withheld)
+  Counter supervisor_stalls{0};
 
   std::atomic<RadarState> radar_state{RadarState::Connecting};
 

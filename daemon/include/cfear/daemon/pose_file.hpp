@@ -17,7 +17,8 @@ class PoseFile {
   PoseFile(const PoseFile&) = delete;
   PoseFile& operator=(const PoseFile&) = delete;
 
-  void write(std::int64_t stamp_ns, const cfear::Pose2& pose) noexcept;
+  // false when the line could not be written (a full filesystem: ENOSPC); errno says why.
+  bool write(std::int64_t stamp_ns, const cfear::Pose2& pose) noexcept;
 
  private:
   std::FILE* file_ = nullptr;

@@ -25,6 +25,8 @@ struct Faults {
   std::uint64_t reset_sweep_at = 0;   // the sweep counter restarts at 0 at packet N (radar restart)
   std::uint64_t duplicate_every = 0;  // every Nth packet is sent twice
   std::uint64_t reorder_every = 0;    // every Nth packet is sent after the one following it
+  std::uint64_t clock_step_at = 0;    // from packet N on, the radar's clock is stepped (NTP, GPS lock) …
+  std::int64_t clock_step_ms = 0;     // … by this much, forwards or backwards (once)
 };
 
 struct FakeRadarOptions {
@@ -48,6 +50,10 @@ struct FakeRadarStats {
   std::uint64_t clients_dropped_slow = 0;
   std::uint64_t scans = 0;             // scans read from the source
   std::uint64_t packets = 0;           // FFT packets produced (broadcast once each)
+  // Per connection, the scans of which it was sent at least one packet, summed over connections:
+  // what a client that lost nothing counts as rotations seen (a scan split by a reconnect counts
+  // once on each connection).
+  std::uint64_t scans_delivered = 0;
   std::uint64_t keep_alives = 0;
   std::uint64_t bytes_sent = 0;
   std::uint64_t loops = 0;
