@@ -270,6 +270,8 @@ struct FakeRadar::Impl {
     if (f.reset_sweep_at == k) {
       sweep = 0;
       ++stats.faults_injected;
+      // A client's assembler ends its rotation at the restart: the rest of this scan is a new one.
+      for (auto& c : clients) c->last_scan = 0;
     }
     if (f.clock_step_at == k) {
       clock_step_ns = f.clock_step_ms * 1'000'000;
@@ -281,6 +283,7 @@ struct FakeRadar::Impl {
     if (o.restamp)
       stamp = wall_base_ns + static_cast<std::int64_t>(slot) * slot_period.count();
     stamp += clock_step_ns;
+    stats.last_stamp_ns = stamp;
     for (auto& c : clients) {
       if (c->streaming && !c->dead && c->last_scan != scan_id) {
         c->last_scan = scan_id;
@@ -333,6 +336,9 @@ struct FakeRadar::Impl {
       if (now < stall_until) return stall_until;
       stalled = false;
       rebase(now);  // resume at the normal pace, no burst
+      // Poll the clients before sending again: one may have given up on the silent radar, and a
+      // packet sent into its closed socket would count as delivered (scans_delivered).
+      return now;
     }
     if (source_done) return never;
     if (streaming_clients() == 0) {
@@ -394,7 +400,9 @@ FakeRadarStats FakeRadar::run(const std::atomic<bool>& stop) {
   m.log("listening on " + m.o.bind_address + ":" + std::to_string(m.bound_port) + " (" + m.sensor.model + ", " +
         std::to_string(m.sensor.azimuths) + " azimuths x " + std::to_string(m.sensor.bins) + " bins, " +
         (m.o.realtime ? "real-time" : "as fast as possible") + ")");
-  m.wall_base_ns = std::chrono::duration_cast<nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  m.wall_base_ns = m.o.stamp_origin_ns != 0
+                       ? m.o.stamp_origin_ns
+                       : std::chrono::duration_cast<nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
   std::vector<pollfd> fds;
   while (!stop.load(std::memory_order_relaxed)) {
     auto now = Clock::now();

@@ -39,9 +39,10 @@ void write_stats_json(const FakeRadarStats& s, const std::string& path) {
   std::fprintf(f,
                "{\"scans\": %llu, \"scans_delivered\": %llu, \"packets\": %llu, \"keep_alives\": %llu, "
                "\"bytes_sent\": %llu, \"clients_accepted\": %llu, \"clients_refused\": %llu, "
-               "\"clients_dropped_slow\": %llu, \"loops\": %llu, \"faults_injected\": %llu}\n",
+               "\"clients_dropped_slow\": %llu, \"loops\": %llu, \"faults_injected\": %llu, \"last_stamp_ns\": %lld}\n",
                u(s.scans), u(s.scans_delivered), u(s.packets), u(s.keep_alives), u(s.bytes_sent), u(s.clients_accepted),
-               u(s.clients_refused), u(s.clients_dropped_slow), u(s.loops), u(s.faults_injected));
+               u(s.clients_refused), u(s.clients_dropped_slow), u(s.loops), u(s.faults_injected),
+               static_cast<long long>(s.last_stamp_ns));
   if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("--stats-json " + path + ": cannot write");
 }
@@ -108,6 +109,8 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--speed", args->radar.speed, "Real-time factor")->capture_default_str();
   cmd->add_flag("--loop", args->radar.loop, "Start the source again at its end");
   cmd->add_flag("--restamp", args->radar.restamp, "Stamp packets with the wall clock, not the source");
+  cmd->add_option("--stamp-origin-ns", args->radar.stamp_origin_ns,
+                  "With --restamp: the first packet's stamp (UNIX ns) instead of the wall clock (continues a radar clock)");
   cmd->add_option("--scans", args->radar.max_scans, "Serve at most this many scans per pass");
   cmd->add_option("--max-clients", args->radar.max_clients, "Simultaneous clients")->capture_default_str();
   auto& f = args->radar.faults;

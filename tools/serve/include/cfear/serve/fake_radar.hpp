@@ -36,6 +36,7 @@ struct FakeRadarOptions {
   double speed = 1.0;                 // real-time factor (2 = twice as fast)
   bool loop = false;                  // restart the source at its end (stamps keep increasing)
   bool restamp = false;               // stamp packets with the wall clock instead of the source
+  std::int64_t stamp_origin_ns = 0;   // restamp: the first slot's stamp instead of the wall clock (0 = off)
   std::uint64_t max_scans = 0;        // per pass over the source; 0 = all
   std::uint32_t max_clients = 3;      // as a real radar
   std::uint32_t keep_alive_ms = 1000;
@@ -54,6 +55,7 @@ struct FakeRadarStats {
   // what a client that lost nothing counts as rotations seen (a scan split by a reconnect counts
   // once on each connection).
   std::uint64_t scans_delivered = 0;
+  std::int64_t last_stamp_ns = 0;      // the newest FFT packet's stamp (clock steps included)
   std::uint64_t keep_alives = 0;
   std::uint64_t bytes_sent = 0;
   std::uint64_t loops = 0;
