@@ -40,14 +40,26 @@ if(CFEAR_FUZZ)
     else()
       set(_seed_dir ${_corpus}/seeds/can)
     endif()
+    # The campaign's minimized corpus (scripts/fuzz-campaign --update-corpus) and the inputs of
+    # past findings (regressions) are read-only input too, when present, with the dictionary.
+    set(_extra "")
+    foreach(dir corpus regressions)
+      if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${target})
+        list(APPEND _extra ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${target})
+      endif()
+    endforeach()
+    set(_dict "")
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dict/${target}.dict)
+      set(_dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/dict/${target}.dict)
+    endif()
     # New inputs go to a scratch corpus; the seeds are read-only input. -timeout flags hangs,
     # -rss_limit_mb runaway memory, -error_exitcode makes any finding fail the test.
     add_test(NAME ${exe}
       COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
               $<TARGET_FILE:${exe}> -max_total_time=${CFEAR_FUZZ_SECONDS} -timeout=10
               -rss_limit_mb=1024 -error_exitcode=1 -timeout_exitcode=1 -print_final_stats=1
-              -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${exe}-
-              ${_corpus}/${target} ${_seed_dir})
+              -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${exe}- ${_dict}
+              ${_corpus}/${target} ${_seed_dir} ${_extra})
     set_tests_properties(${exe} PROPERTIES LABELS fuzz TIMEOUT 180
                          FIXTURES_REQUIRED cfear_fuzz_seeds)
   endforeach()

@@ -42,3 +42,21 @@ if(TARGET cfeard AND TARGET cfear AND TARGET cfear::capture)
     CFEAR_CLI="$<TARGET_FILE:cfear>")
   add_dependencies(test_capture_paths cfear_serve_cli cfeard cfear)
 endif()
+
+# The soak (scripts/soak, docs/reliability.md) in two minutes: real cfeard against cfear serve on
+# loopback, every fault of the schedule once, the same end checks as the day-long run. Label hil:
+# scripts/test runs it in the release tree. soak_guards_trip runs it briefly with bounds the run
+# cannot meet and passes only if exactly those checks fail (the guards can fail).
+find_package(Python3 COMPONENTS Interpreter)
+if(TARGET cfeard AND TARGET cfear AND Python3_FOUND)
+  set(_soak ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/soak
+      --cfeard $<TARGET_FILE:cfeard> --cfear $<TARGET_FILE:cfear> --work ${CMAKE_CURRENT_BINARY_DIR}/soak-drives)
+  add_test(NAME soak_ci COMMAND ${_soak} --duration-s 95 --stint-s 10 --speed 10
+           --out ${CMAKE_CURRENT_BINARY_DIR}/soak-ci)
+  add_test(NAME soak_guards_trip COMMAND ${_soak} --duration-s 20 --stint-s 10 --speed 10 --warmup-s 6
+           --rss-bound-kib -1 --pose-jump-m 0.001 --log-lines-per-hour 10
+           --expect-fail rss,poses,log-volume --out ${CMAKE_CURRENT_BINARY_DIR}/soak-guards)
+  # Both render the same cached drives into soak-drives: not at the same time.
+  set_tests_properties(soak_ci soak_guards_trip PROPERTIES LABELS hil TIMEOUT 200 RESOURCE_LOCK cfear_soak)
+  add_dependencies(tests-hil cfeard cfear)
+endif()
