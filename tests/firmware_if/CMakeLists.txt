@@ -17,3 +17,6 @@ cfear_add_test(firmware_if_can_consumer_test
 cfear_add_test(firmware_if_can_dbc_test
   SOURCES can_dbc_test.cpp dbc_parser.cpp
   LIBS cfear::firmware_if)
+cfear_add_test(firmware_if_can_long_drive_test
+  SOURCES can_long_drive_test.cpp dbc_parser.cpp
+  LIBS cfear::firmware_if)

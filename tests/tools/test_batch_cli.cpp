@@ -35,14 +35,14 @@ Run run(const std::string& exe, const std::string& args, const cfear::test::Temp
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
 
-Run cfear(const std::string& args, const cfear::test::TempDir& tmp) { return run(CFEAR_CLI_PATH, args, tmp); }
+Run run_cfear(const std::string& args, const cfear::test::TempDir& tmp) { return run(CFEAR_CLI_PATH, args, tmp); }
 
 }  // namespace
 
 TEST_CASE("cfear --version and cfeard --version print the version and the source revision") {
   cfear::test::TempDir tmp;
   REQUIRE(std::string(cfear::kSourceRevision) != "");
-  const Run a = cfear("--version", tmp);
+  const Run a = run_cfear("--version", tmp);
   CHECK(a.status == 0);
   CHECK_THAT(a.out, Contains(std::string("cfear ") + cfear::kVersion) && Contains(cfear::kSourceRevision));
   const Run d = run(CFEARD_PATH, "--version", tmp);
@@ -52,24 +52,24 @@ TEST_CASE("cfear --version and cfeard --version print the version and the source
 
 TEST_CASE("cfear exit status: 0 success, 1 bad input data, 64 usage error") {
   cfear::test::TempDir tmp;
-  CHECK(cfear("--help", tmp).status == 0);
+  CHECK(run_cfear("--help", tmp).status == 0);
   // Usage errors: unknown command, unknown option, a value out of range, a missing option.
-  CHECK(cfear("frobnicate", tmp).status == 64);
-  CHECK(cfear("replay --no-such-option", tmp).status == 64);
-  CHECK(cfear("sim --length-m 1 --out " + (tmp / "s").string(), tmp).status == 64);
-  CHECK(cfear("sim", tmp).status == 64);
-  CHECK(cfear("serve --port notanumber --sim", tmp).status == 64);
+  CHECK(run_cfear("frobnicate", tmp).status == 64);
+  CHECK(run_cfear("replay --no-such-option", tmp).status == 64);
+  CHECK(run_cfear("sim --length-m 1 --out " + (tmp / "s").string(), tmp).status == 64);
+  CHECK(run_cfear("sim", tmp).status == 64);
+  CHECK(run_cfear("serve --port notanumber --sim", tmp).status == 64);
   // The run failed: input that does not exist or is not a sequence.
-  const Run bad = cfear("replay --oxford " + (tmp / "absent").string() + " --out " + (tmp / "o").string(), tmp);
+  const Run bad = run_cfear("replay --oxford " + (tmp / "absent").string() + " --out " + (tmp / "o").string(), tmp);
   CHECK(bad.status == 1);
   CHECK_THAT(bad.err, Contains("absent"));
-  CHECK(cfear("can-decode " + (tmp / "absent.log").string(), tmp).status == 1);
-  CHECK(cfear("serve --oxford " + (tmp / "absent").string(), tmp).status == 1);
+  CHECK(run_cfear("can-decode " + (tmp / "absent.log").string(), tmp).status == 1);
+  CHECK(run_cfear("serve --oxford " + (tmp / "absent").string(), tmp).status == 1);
 }
 
 TEST_CASE("cfear sim into a redirected log: no carriage-return progress line, a JSON summary") {
   cfear::test::TempDir tmp;
-  const Run r = cfear("sim --world posts --length-m 60 --out " + (tmp / "seq").string() + " --summary-json " +
+  const Run r = run_cfear("sim --world posts --length-m 60 --out " + (tmp / "seq").string() + " --summary-json " +
                           (tmp / "sim.json").string(),
                       tmp);
   REQUIRE(r.status == 0);
@@ -79,7 +79,7 @@ TEST_CASE("cfear sim into a redirected log: no carriage-return progress line, a 
   CHECK_THAT(json, Contains("\"world\": \"posts\"") && Contains("\"scans\": ") && Contains("\"length_m\": "));
 
   // cfear replay of it writes its closing figures as summary.json too.
-  const Run replay = cfear("replay --oxford " + (tmp / "seq").string() + " --out " + (tmp / "out").string(), tmp);
+  const Run replay = run_cfear("replay --oxford " + (tmp / "seq").string() + " --out " + (tmp / "out").string(), tmp);
   REQUIRE(replay.status == 0);
   const std::string summary = slurp(tmp / "out" / "summary.json");
   CHECK_THAT(summary, Contains("\"scans\": ") && Contains("\"dropped\": 0") && Contains("\"median_total_ms\": "));
@@ -90,7 +90,7 @@ TEST_CASE("cfear sim into a redirected log: no carriage-return progress line, a 
   CHECK_THAT(summary, Contains("\"scans\": " + replay.err.substr(start, at - start) + ","));
 }
 
-TEST_CASE("cfeard: the start-up log line names version and revision; --summary-json at SIGTERM") {
+TEST_CASE("cfeard: the start-up log line names version and revision, --summary-json at SIGTERM") {
   cfear::test::TempDir tmp;
   {
     // No radar listens on this port: cfeard keeps trying to connect until SIGTERM.
