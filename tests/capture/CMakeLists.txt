@@ -19,6 +19,10 @@ if(TARGET cfear::serve)
     SOURCES test_fake_radar.cpp
     LIBS cfear::serve cfear::firmware_if
     LABELS integration TIMEOUT 60)
+  cfear_add_test(test_fake_radar_soak_faults
+    SOURCES test_fake_radar_soak_faults.cpp
+    LIBS cfear::serve cfear::firmware_if
+    LABELS integration TIMEOUT 60)
 
   # The serve/record commands as a child process (signals, exit codes).
   add_executable(cfear_serve_cli serve_cli_main.cpp)
