@@ -65,4 +65,38 @@ if(CFEAR_FUZZ)
   endforeach()
   # libFuzzer needs the scratch corpus directories to exist.
   file(MAKE_DIRECTORY ${_corpus}/navtech_stream ${_corpus}/can_consumer)
+
+  # The TOML configuration loader (daemon/src/config.cpp over toml++), recompiled with coverage.
+  # Seeds: the shipped config/cfeard.toml and the repository corpus (scripts/fuzz-campaign).
+  pkg_check_modules(TOMLPP_FUZZ IMPORTED_TARGET tomlplusplus)
+  if(TARGET cfear_daemon_config AND TOMLPP_FUZZ_FOUND)
+    add_library(cfear_daemon_config_fuzzcov STATIC ${PROJECT_SOURCE_DIR}/daemon/src/config.cpp)
+    target_include_directories(cfear_daemon_config_fuzzcov PUBLIC ${PROJECT_SOURCE_DIR}/daemon/include)
+    target_link_libraries(cfear_daemon_config_fuzzcov PUBLIC cfear::core PRIVATE PkgConfig::TOMLPP_FUZZ)
+    target_compile_options(cfear_daemon_config_fuzzcov PRIVATE -fsanitize=fuzzer-no-link)
+    cfear_warnings(cfear_daemon_config_fuzzcov)
+    add_executable(fuzz_config config_fuzz.cpp)
+    target_link_libraries(fuzz_config PRIVATE cfear_daemon_config_fuzzcov)
+    target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
+    cfear_warnings(fuzz_config)
+    add_dependencies(tests-fuzz fuzz_config)
+    file(MAKE_DIRECTORY ${_corpus}/config ${_corpus}/seeds/config)
+    file(COPY ${PROJECT_SOURCE_DIR}/config/cfeard.toml DESTINATION ${_corpus}/seeds/config)
+    set(_extra "")
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/corpus/config)
+      list(APPEND _extra ${CMAKE_CURRENT_SOURCE_DIR}/corpus/config)
+    endif()
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/regressions/config)
+      list(APPEND _extra ${CMAKE_CURRENT_SOURCE_DIR}/regressions/config)
+    endif()
+    # toml++ parses recursively: -max_len bounds the nesting a short run can build.
+    add_test(NAME fuzz_config
+      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
+              $<TARGET_FILE:fuzz_config> -max_total_time=${CFEAR_FUZZ_SECONDS} -timeout=10 -max_len=4096
+              -rss_limit_mb=1024 -error_exitcode=1 -timeout_exitcode=1 -print_final_stats=1
+              -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/fuzz_config- -dict=${CMAKE_CURRENT_SOURCE_DIR}/dict/config.dict
+              ${_corpus}/config ${_corpus}/seeds/config ${_extra})
+    set_tests_properties(fuzz_config PROPERTIES LABELS fuzz TIMEOUT 180)
+  endif()
 endif()
