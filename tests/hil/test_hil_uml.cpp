@@ -168,3 +168,47 @@ TEST_CASE("inside UML a full CAN queue is counted without blocking, and a downed
   CHECK(after.stats.bad_crc == 0);
   CHECK(after.sets.size() >= 1);
 }
+
+// The system clock stepped by NTP while cfeard runs: inside user-mode Linux, whose clock is its
+// own (this machine's clock is never touched). cfeard times its threads, budget and supervision
+// with CLOCK_MONOTONIC and reads CLOCK_REALTIME only to stamp CAN frames and latency, so a step of
+// minutes either way must not stall, drop or reset anything.
+TEST_CASE("inside UML a system clock stepped by minutes forwards and backwards stalls nothing") {
+  require_cfeard();
+  const fs::path capture = hil::sim_capture(20.0);
+  REQUIRE_FALSE(capture.empty());
+  const auto work = hil::work_dir("cfeard-clock-steps");
+  std::ofstream(work / "cfeard.toml") << daemon_config(work);
+  const std::string during =
+      "for i in $(seq 200); do [ -s can.log ] && break; sleep 0.1; done\n"
+      "sleep 1\n"
+      "date -s @$(( $(date +%s) + 180 )) > /dev/null || exit 11\n"
+      "sleep 1.5\n"
+      "date -s @$(( $(date +%s) - 360 )) > /dev/null || exit 12\n"
+      "sleep 1.5\n"
+      "date -s @$(( $(date +%s) + 180 )) > /dev/null || exit 13\n";
+  const int rc = hil::run_in_uml(work, guest_script(capture, "", during, 40), 150);
+  const std::string log = hil::read_text(work / "cfeard.log");
+  INFO("cfeard log:\n" << log);
+  REQUIRE(rc == 0);
+  CHECK(hil::read_text(work / "cfeard.rc") == "0\n");
+  CHECK_THAT(log, !Catch::Contains("stalled"));
+  CHECK_THAT(log, !Catch::Contains("estimator reset"));  // radar stamps did not move
+  const auto poses = hil::read_tum(work / "poses.tum");
+  CHECK(poses.size() >= 35);  // 40 scans served, the first is the reference
+  const auto records = hil::read_candump(work / "can.log");
+  REQUIRE(records.size() > 2);
+  // The steps happened: candump stamps frames with the guest's (stepped) clock.
+  std::int64_t largest_forward = 0, largest_backward = 0;
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    const std::int64_t d = records[i].unix_ns - records[i - 1].unix_ns;
+    largest_forward = std::max(largest_forward, d);
+    largest_backward = std::min(largest_backward, d);
+  }
+  CHECK(largest_forward > 170'000'000'000);
+  CHECK(largest_backward < -350'000'000'000);
+  // The frames stayed valid throughout: CRCs, and alive counters without a gap.
+  const hil::Decoded d = hil::decode(records);
+  CHECK(d.stats.bad_crc == 0);
+  CHECK(d.stats.counter_errors <= can::kMessageCount);
+}
