@@ -67,10 +67,10 @@ bool RingFeeder::on_configuration(const nt::Configuration& c) {
     return false;  // no start-FFT: the radar stays idle; a new configuration (or reconnect) may fix it
   }
   const assembly::Geometry g = assembly::Geometry::of(c);
+  end_rotation();  // the assembler ends the rotation in progress at a new geometry: so do we
   geometry_ = g;
   configured_ = true;
-  seen_in_rotation_ = pushed_in_rotation_ = last_index_ = 0;
-  end_rotation_after_ = false;
+  last_index_ = 0;
   bump(s_.counters.configs_accepted);
   push_marker(AzimuthSlot::Kind::Geometry, g);
   char text[120];
@@ -154,6 +154,9 @@ bool RingFeeder::drop_azimuth() {
 }
 
 void RingFeeder::push_marker(AzimuthSlot::Kind kind, const assembly::Geometry& g) {
+  // A disconnect (or new geometry) ends the rotation in progress in the assembler; one of which
+  // no azimuth reached the ring must be counted here, or the scan accounting misses it.
+  end_rotation();
   pending_marker_ = kind;
   pending_geometry_ = g;
   has_pending_marker_ = true;

@@ -448,8 +448,19 @@ FakeRadarStats FakeRadar::run(const std::atomic<bool>& stop) {
     }
     if (fds[0].revents & POLLIN) m.accept_clients(now);
   }
+  // Deliver what is queued (for at most 3 s): every packet counted in scans_delivered reaches
+  // a client that keeps reading; what does not is reported.
+  const auto drain_until = Clock::now() + std::chrono::seconds(3);
   for (auto& c : m.clients) {
-    m.flush_queue(*c);  // what the socket takes now: a stopping radar's last packets still arrive
+    m.flush_queue(*c);
+    while (!c->dead && c->queued() > 0 && Clock::now() < drain_until) {
+      pollfd p{c->fd, POLLOUT, 0};
+      if (::poll(&p, 1, 50) > 0) m.flush_queue(*c);
+    }
+    if (!c->dead && c->queued() > 0) {
+      m.stats.bytes_unsent_at_stop += c->queued();
+      m.log(c->peer + ": " + std::to_string(c->queued()) + " queued bytes not delivered at stop");
+    }
     m.close_client(*c, "server stopping");
   }
   m.reap();

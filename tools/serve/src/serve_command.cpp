@@ -39,10 +39,10 @@ void write_stats_json(const FakeRadarStats& s, const std::string& path) {
   std::fprintf(f,
                "{\"scans\": %llu, \"scans_delivered\": %llu, \"packets\": %llu, \"keep_alives\": %llu, "
                "\"bytes_sent\": %llu, \"clients_accepted\": %llu, \"clients_refused\": %llu, "
-               "\"clients_dropped_slow\": %llu, \"loops\": %llu, \"faults_injected\": %llu, \"last_stamp_ns\": %lld}\n",
+               "\"clients_dropped_slow\": %llu, \"loops\": %llu, \"faults_injected\": %llu, \"last_stamp_ns\": %lld, \"bytes_unsent_at_stop\": %llu}\n",
                u(s.scans), u(s.scans_delivered), u(s.packets), u(s.keep_alives), u(s.bytes_sent), u(s.clients_accepted),
                u(s.clients_refused), u(s.clients_dropped_slow), u(s.loops), u(s.faults_injected),
-               static_cast<long long>(s.last_stamp_ns));
+               static_cast<long long>(s.last_stamp_ns), u(s.bytes_unsent_at_stop));
   if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("--stats-json " + path + ": cannot write");
 }

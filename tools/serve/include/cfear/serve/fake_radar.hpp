@@ -56,6 +56,7 @@ struct FakeRadarStats {
   // once on each connection).
   std::uint64_t scans_delivered = 0;
   std::int64_t last_stamp_ns = 0;      // the newest FFT packet's stamp (clock steps included)
+  std::uint64_t bytes_unsent_at_stop = 0;  // still queued for a client after the stop's drain
   std::uint64_t keep_alives = 0;
   std::uint64_t bytes_sent = 0;
   std::uint64_t loops = 0;
