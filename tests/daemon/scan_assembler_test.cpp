@@ -220,3 +220,26 @@ TEST_CASE("reset rule: a restart, or a gap over reset_gap between processed scan
   CHECK(rule.before(-600'000'000, false) == ResetRule::Reason::Gap);    // time went back
   CHECK(rule.before(2'600'000'000, true) == ResetRule::Reason::Restart);
 }
+
+TEST_CASE("a rotation boundary lost to a full ring is found by the sweep counter, not merged") {
+  // Found by scripts/soak under overload: the end of rotation 0 and the start of rotation 1
+  // were dropped in rx, and rotation 1's surviving azimuths (350..399) lie above rotation 0's
+  // last one (300): by angle alone they were placed into rotation 0's scan.
+  Feeder f;
+  f.rotation(0, 0, 301);
+  f.sweep = static_cast<std::uint16_t>(f.sweep + (kAz - 301) + 350);  // 449 packets lost
+  f.azimuth(350, 1, 449);
+  REQUIRE(f.out.size() == 1);  // rotation 0 ended when rotation 1's first azimuth arrived
+  CHECK(f.out[0].received == 301);
+  f.rotation(1, 351, kAz);
+  REQUIRE(f.out.size() == 2);
+  CHECK(f.out[1].received == kAz - 350);
+  CHECK(f.out[1].fate == ScanFate::Overflow);  // the ring's losses are its reason
+  // A short gap inside a rotation (a few lost packets) does not split it.
+  Feeder g;
+  g.rotation(0, 0, 200);
+  g.sweep = static_cast<std::uint16_t>(g.sweep + 5);
+  g.rotation(0, 205, kAz);
+  REQUIRE(g.out.size() == 1);
+  CHECK(g.out[0].received == kAz - 5);
+}

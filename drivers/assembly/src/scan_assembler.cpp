@@ -139,6 +139,7 @@ std::size_t ScanAssembler::add(const AzimuthPacket& p) {
   // Sweep counter: +1 per packet. A small step forward is normal (gaps are lost packets), a
   // small step back is a late packet; anything else is a radar restart.
   bool stepped_back = false;  // an older packet than the newest seen: may belong to a finished scan
+  std::uint32_t advanced = 0;  // packets the radar sent since the last one we took (sweep counter)
   if (have_sweep_) {
     const auto delta = static_cast<std::uint16_t>(p.sweep_counter - last_sweep_);
     // Azimuths the producer dropped (full ring) still advanced the radar's counter.
@@ -149,6 +150,7 @@ std::size_t ScanAssembler::add(const AzimuthPacket& p) {
     }
     if (delta <= window) {
       last_sweep_ = p.sweep_counter;
+      advanced = delta;
     } else if (delta < 65536U - window) {
       ++stats_.sweep_resets;
       if (open_) finish_scan(emitted, true);
@@ -170,8 +172,14 @@ std::size_t ScanAssembler::add(const AzimuthPacket& p) {
 
   if (open_) {
     const Buffer& b = buffers_[current_];
-    if (b.received > 0 && index + half < b.max_index) {
-      finish_scan(emitted, false);  // wrapped through 0/360 deg: the next rotation started
+    // Wrapped through 0/360 deg: the next rotation started. Seen by the angle going back, or,
+    // when the rest of this rotation and the start of the next were lost (a full receive ring),
+    // by the sweep counter: more packets went by than this rotation had left (one packet per
+    // azimuth, as Navtech radars send; two to spare for encoder rounding).
+    if (b.received > 0 && (index + half < b.max_index || b.max_index + advanced >= n + 2)) {
+      // The losses before this packet straddle the boundary: the new rotation lost some too.
+      if (index + half >= b.max_index) pending_overflow_ += p.dropped_before;
+      finish_scan(emitted, false);
     } else if (stepped_back && b.received > 0 && index > b.max_index + half) {
       ++stats_.late;  // belongs to the previous rotation
       return emitted;

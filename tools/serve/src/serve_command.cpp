@@ -113,6 +113,9 @@ void add_serve_command(CLI::App& app) {
                   "With --restamp: the first packet's stamp (UNIX ns) instead of the wall clock (continues a radar clock)");
   cmd->add_option("--scans", args->radar.max_scans, "Serve at most this many scans per pass");
   cmd->add_option("--max-clients", args->radar.max_clients, "Simultaneous clients")->capture_default_str();
+  cmd->add_option_function<std::size_t>(
+      "--client-queue-mb", [args](std::size_t mb) { args->radar.client_queue_limit = mb << 20; },
+      "Real time: drop a client further behind than this many MiB (default 8)");
   auto& f = args->radar.faults;
   cmd->add_option("--drop-after", f.drop_after, "Fault: close every connection after packet N (once)");
   cmd->add_option("--garbage-every", f.garbage_every, "Fault: junk bytes before every Nth packet");
