@@ -51,9 +51,9 @@ find_package(Python3 COMPONENTS Interpreter)
 if(TARGET cfeard AND TARGET cfear AND Python3_FOUND)
   set(_soak ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/soak
       --cfeard $<TARGET_FILE:cfeard> --cfear $<TARGET_FILE:cfear> --work ${CMAKE_CURRENT_BINARY_DIR}/soak-drives)
-  add_test(NAME soak_ci COMMAND ${_soak} --duration-s 95 --stint-s 10 --speed 10
+  add_test(NAME soak_ci COMMAND ${_soak} --duration-s 95 --stint-s 10 --speed 10 --tmpfs-kib 8
            --out ${CMAKE_CURRENT_BINARY_DIR}/soak-ci)
-  add_test(NAME soak_guards_trip COMMAND ${_soak} --duration-s 20 --stint-s 10 --speed 10 --warmup-s 6
+  add_test(NAME soak_guards_trip COMMAND ${_soak} --duration-s 20 --stint-s 10 --speed 10 --warmup-s 6 --tmpfs-kib 4
            --rss-bound-kib -1 --pose-jump-m 0.001 --log-lines-per-hour 10
            --expect-fail rss,poses,log-volume --out ${CMAKE_CURRENT_BINARY_DIR}/soak-guards)
   # Both render the same cached drives into soak-drives: not at the same time.
