@@ -80,10 +80,10 @@ bool RingFeeder::on_configuration(const nt::Configuration& c) {
   const assembly::Geometry g = assembly::Geometry::of(c, reading.bin_size);
   s_.counters.bin_size_pm.store(static_cast<std::uint64_t>(std::llround(g.range_resolution_m * 1e12)));
   s_.counters.bin_size_from_protobuf.store(reading.bin_size.source == nt::BinSizeSource::Protobuf);
+  end_rotation();  // the assembler ends the rotation in progress at a new geometry: so do we
   geometry_ = g;
   configured_ = true;
-  seen_in_rotation_ = pushed_in_rotation_ = last_index_ = 0;
-  end_rotation_after_ = false;
+  last_index_ = 0;
   seen_any_ = false;
   fft_message_bytes_ = 0;
   bump(s_.counters.configs_accepted);
@@ -209,6 +209,9 @@ bool RingFeeder::drop_azimuth() {
 }
 
 void RingFeeder::push_marker(AzimuthSlot::Kind kind, const assembly::Geometry& g) {
+  // A disconnect (or new geometry) ends the rotation in progress in the assembler; one of which
+  // no azimuth reached the ring must be counted here, or the scan accounting misses it.
+  end_rotation();
   pending_marker_ = kind;
   pending_geometry_ = g;
   has_pending_marker_ = true;

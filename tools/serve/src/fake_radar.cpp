@@ -37,6 +37,7 @@ struct Client {
   bool health = false;  // sent start_health_msgs (23)
   Clock::time_point next_health;
   bool dead = false;
+  std::uint64_t last_scan = 0;  // scan_id of the last FFT packet it was sent (scans_delivered)
   std::vector<std::uint8_t> queue;  // bytes a previous send() could not take
   std::size_t queue_sent = 0;
   Clock::time_point next_keep_alive;
@@ -77,6 +78,8 @@ struct FakeRadar::Impl {
   std::int64_t wall_base_ns = 0;  // restamp: wall clock at slot 0
   std::int64_t loop_offset_ns = 0, pass_first_stamp = 0, last_stamp = 0;
   std::uint16_t sweep = 0;
+  std::uint64_t scan_id = 0;      // scans loaded so far: the current scan's number (1-based)
+  std::int64_t clock_step_ns = 0;  // clock-step fault, once applied
   Packetizer packetizer;
   std::vector<std::uint8_t> held;  // reorder fault: a packet waiting for its successor
   bool holding = false;
@@ -269,6 +272,7 @@ struct FakeRadar::Impl {
         if (scan.restart) sweep = static_cast<std::uint16_t>(sweep + 32768);
         ++pass_scans;
         ++stats.scans;
+        ++scan_id;
         row = 0;
         return true;
       }
@@ -308,11 +312,26 @@ struct FakeRadar::Impl {
     if (f.reset_sweep_at == k) {
       sweep = 0;
       ++stats.faults_injected;
+      // A client's assembler ends its rotation at the restart: the rest of this scan is a new one.
+      for (auto& c : clients) c->last_scan = 0;
+    }
+    if (f.clock_step_at == k) {
+      clock_step_ns = f.clock_step_ms * 1'000'000;
+      log("fault: radar clock stepped by " + std::to_string(f.clock_step_ms) + " ms at packet " + std::to_string(k));
+      ++stats.faults_injected;
     }
     std::int64_t stamp = scan.stamp_ns[row] + loop_offset_ns;
     last_stamp = scan.stamp_ns[row];
     if (o.restamp)
       stamp = wall_base_ns + static_cast<std::int64_t>(slot) * slot_period.count();
+    stamp += clock_step_ns;
+    stats.last_stamp_ns = stamp;
+    for (auto& c : clients) {
+      if (c->streaming && !c->dead && c->last_scan != scan_id) {
+        c->last_scan = scan_id;
+        ++stats.scans_delivered;
+      }
+    }
     const auto msg = packetizer.fft(scan, row, sweep++, stamp);
     ++row;
     ++slot;
@@ -359,6 +378,9 @@ struct FakeRadar::Impl {
       if (now < stall_until) return stall_until;
       stalled = false;
       rebase(now);  // resume at the normal pace, no burst
+      // Poll the clients before sending again: one may have given up on the silent radar, and a
+      // packet sent into its closed socket would count as delivered (scans_delivered).
+      return now;
     }
     if (source_done) return never;
     if (streaming_clients() == 0) {
@@ -421,7 +443,9 @@ FakeRadarStats FakeRadar::run(const std::atomic<bool>& stop) {
   m.log("listening on " + m.o.bind_address + ":" + std::to_string(m.bound_port) + " (" + m.sensor.model + ", " +
         std::to_string(m.sensor.azimuths) + " azimuths x " + std::to_string(m.sensor.bins) + " bins, " +
         (m.o.realtime ? "real-time" : "as fast as possible") + ")");
-  m.wall_base_ns = std::chrono::duration_cast<nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  m.wall_base_ns = m.o.stamp_origin_ns != 0
+                       ? m.o.stamp_origin_ns
+                       : std::chrono::duration_cast<nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
   std::vector<pollfd> fds;
   while (!stop.load(std::memory_order_relaxed)) {
     auto now = Clock::now();
@@ -468,7 +492,21 @@ FakeRadarStats FakeRadar::run(const std::atomic<bool>& stop) {
     }
     if (fds[0].revents & POLLIN) m.accept_clients(now);
   }
-  for (auto& c : m.clients) m.close_client(*c, "server stopping");
+  // Deliver what is queued (for at most 3 s): every packet counted in scans_delivered reaches
+  // a client that keeps reading; what does not is reported.
+  const auto drain_until = Clock::now() + std::chrono::seconds(3);
+  for (auto& c : m.clients) {
+    m.flush_queue(*c);
+    while (!c->dead && c->queued() > 0 && Clock::now() < drain_until) {
+      pollfd p{c->fd, POLLOUT, 0};
+      if (::poll(&p, 1, 50) > 0) m.flush_queue(*c);
+    }
+    if (!c->dead && c->queued() > 0) {
+      m.stats.bytes_unsent_at_stop += c->queued();
+      m.log(c->peer + ": " + std::to_string(c->queued()) + " queued bytes not delivered at stop");
+    }
+    m.close_client(*c, "server stopping");
+  }
   m.reap();
   return m.stats;
 }

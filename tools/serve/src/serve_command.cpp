@@ -28,7 +28,24 @@ struct ServeArgs {
   std::uint64_t sim_seed = 1;
   double sim_length_m = 300.0, sim_duration_s = 0.0;
   std::string port_file;
+  std::string stats_json;
 };
+
+void write_stats_json(const FakeRadarStats& s, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("--stats-json " + path + ": cannot write");
+  const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  std::fprintf(f,
+               "{\"scans\": %llu, \"scans_delivered\": %llu, \"packets\": %llu, \"keep_alives\": %llu, "
+               "\"bytes_sent\": %llu, \"clients_accepted\": %llu, \"clients_refused\": %llu, "
+               "\"clients_dropped_slow\": %llu, \"loops\": %llu, \"faults_injected\": %llu, \"last_stamp_ns\": %lld, \"bytes_unsent_at_stop\": %llu}\n",
+               u(s.scans), u(s.scans_delivered), u(s.packets), u(s.keep_alives), u(s.bytes_sent), u(s.clients_accepted),
+               u(s.clients_refused), u(s.clients_dropped_slow), u(s.loops), u(s.faults_injected),
+               static_cast<long long>(s.last_stamp_ns), u(s.bytes_unsent_at_stop));
+  if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("--stats-json " + path + ": cannot write");
+}
 
 FakeRadar::SourceFactory make_factory(const ServeArgs& a) {
   int chosen = !a.capture.empty() + !a.oxford.empty() + !a.boreas.empty() + !a.mulran.empty() +
@@ -92,8 +109,13 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--speed", args->radar.speed, "Real-time factor")->capture_default_str();
   cmd->add_flag("--loop", args->radar.loop, "Start the source again at its end");
   cmd->add_flag("--restamp", args->radar.restamp, "Stamp packets with the wall clock, not the source");
+  cmd->add_option("--stamp-origin-ns", args->radar.stamp_origin_ns,
+                  "With --restamp: the first packet's stamp (UNIX ns) instead of the wall clock (continues a radar clock)");
   cmd->add_option("--scans", args->radar.max_scans, "Serve at most this many scans per pass");
   cmd->add_option("--max-clients", args->radar.max_clients, "Simultaneous clients")->capture_default_str();
+  cmd->add_option_function<std::size_t>(
+      "--client-queue-mb", [args](std::size_t mb) { args->radar.client_queue_limit = mb << 20; },
+      "Real time: drop a client further behind than this many MiB (default 8)");
   auto& f = args->radar.faults;
   cmd->add_option("--drop-after", f.drop_after, "Fault: close every connection after packet N (once)");
   cmd->add_option("--garbage-every", f.garbage_every, "Fault: junk bytes before every Nth packet");
@@ -109,6 +131,9 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--not-transmitting-at", h.not_transmitting_at, "Health fault: from packet N transmitting = false");
   cmd->add_option("--rotation-hz", h.rotation_hz, "Health fault: report this rotation rate (Hz) in Health")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--clock-step-at", f.clock_step_at, "Fault: step the radar clock at packet N (once) …");
+  cmd->add_option("--clock-step-ms", f.clock_step_ms, "… by this many ms (negative: backwards)");
+  cmd->add_option("--stats-json", args->stats_json, "At the end, write the closing line's counts as JSON to this file");
   cmd->callback([args] {
     try {
       const auto& stop = install_stop_signals();
@@ -129,6 +154,7 @@ void add_serve_command(CLI::App& app) {
                    static_cast<unsigned long long>(s.clients_refused),
                    static_cast<unsigned long long>(s.clients_dropped_slow),
                    static_cast<unsigned long long>(s.faults_injected));
+      if (!args->stats_json.empty()) write_stats_json(s, args->stats_json);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "cfear serve: error: %s\n", e.what());
       throw CLI::RuntimeError(1);

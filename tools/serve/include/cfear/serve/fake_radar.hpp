@@ -27,6 +27,8 @@ struct Faults {
   std::uint64_t reset_sweep_at = 0;   // the sweep counter restarts at 0 at packet N (radar restart)
   std::uint64_t duplicate_every = 0;  // every Nth packet is sent twice
   std::uint64_t reorder_every = 0;    // every Nth packet is sent after the one following it
+  std::uint64_t clock_step_at = 0;    // from packet N on, the radar's clock is stepped (NTP, GPS lock) …
+  std::int64_t clock_step_ms = 0;     // … by this much, forwards or backwards (once)
 };
 
 struct FakeRadarOptions {
@@ -36,6 +38,7 @@ struct FakeRadarOptions {
   double speed = 1.0;                 // real-time factor (2 = twice as fast)
   bool loop = false;                  // restart the source at its end (stamps keep increasing)
   bool restamp = false;               // stamp packets with the wall clock instead of the source
+  std::int64_t stamp_origin_ns = 0;   // restamp: the first slot's stamp instead of the wall clock (0 = off)
   std::uint64_t max_scans = 0;        // per pass over the source; 0 = all
   std::uint32_t max_clients = 3;      // as a real radar
   std::uint32_t keep_alive_ms = 1000;
@@ -52,6 +55,12 @@ struct FakeRadarStats {
   std::uint64_t clients_dropped_slow = 0;
   std::uint64_t scans = 0;             // scans read from the source
   std::uint64_t packets = 0;           // FFT packets produced (broadcast once each)
+  // Per connection, the scans of which it was sent at least one packet, summed over connections:
+  // what a client that lost nothing counts as rotations seen (a scan split by a reconnect counts
+  // once on each connection).
+  std::uint64_t scans_delivered = 0;
+  std::int64_t last_stamp_ns = 0;      // the newest FFT packet's stamp (clock steps included)
+  std::uint64_t bytes_unsent_at_stop = 0;  // still queued for a client after the stop's drain
   std::uint64_t keep_alives = 0;
   std::uint64_t health_messages = 0;
   std::uint64_t bytes_sent = 0;
