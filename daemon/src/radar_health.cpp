@@ -11,7 +11,6 @@ namespace cc = cfear::can;
 namespace nt = cfear::navtech;
 
 namespace {
-constexpr auto kRelaxed = std::memory_order_relaxed;
 
 cc::RadarHealth to_can(nt::HealthStatus s) noexcept {
   switch (s) {
@@ -30,30 +29,35 @@ bool off(float value, float expected) {
 }
 }  // namespace
 
+// Every field is stored with release and loaded with acquire instead of relaxed plus fences:
+// the same ordering for a sequence lock (a reader that sees any field of a newer message then
+// sees the newer sequence number), and ThreadSanitizer models it, which it does not do for fences.
+constexpr auto kStore = std::memory_order_release;
+constexpr auto kLoad = std::memory_order_acquire;
+
 void RadarHealthBoard::publish(const nt::HealthSummary& s, std::int64_t now_ns) noexcept {
   seq_.fetch_add(1, std::memory_order_acq_rel);  // odd: readers retry
-  std::atomic_thread_fence(std::memory_order_release);
-  status_.store(static_cast<std::uint8_t>(to_can(s.worst)), kRelaxed);
+  status_.store(static_cast<std::uint8_t>(to_can(s.worst)), kStore);
   worst_.store(s.worst_index >= 0 && s.worst_index < cc::kHealthFieldCount ? static_cast<std::uint8_t>(s.worst_index)
                                                                              : std::uint8_t{0xFF},
-               kRelaxed);
-  transmitting_.store(s.transmitting ? (*s.transmitting ? 1 : 0) : 2, kRelaxed);
-  rotation_.store(s.rotation_hz.value_or(RadarHealthSnapshot::kNa), kRelaxed);
-  expected_rotation_.store(s.expected_rotation_hz.value_or(RadarHealthSnapshot::kNa), kRelaxed);
-  packet_rate_.store(s.packet_rate.value_or(RadarHealthSnapshot::kNa), kRelaxed);
+               kStore);
+  transmitting_.store(s.transmitting ? (*s.transmitting ? 1 : 0) : 2, kStore);
+  rotation_.store(s.rotation_hz.value_or(RadarHealthSnapshot::kNa), kStore);
+  expected_rotation_.store(s.expected_rotation_hz.value_or(RadarHealthSnapshot::kNa), kStore);
+  packet_rate_.store(s.packet_rate.value_or(RadarHealthSnapshot::kNa), kStore);
   expected_packet_rate_.store(
-      s.expected_packet_rate ? static_cast<float>(*s.expected_packet_rate) : RadarHealthSnapshot::kNa, kRelaxed);
-  hottest_.store(s.hottest_c.value_or(RadarHealthSnapshot::kNa), kRelaxed);
-  encoder_errors_.store(s.encoder_errors ? *s.encoder_errors : -1, kRelaxed);
-  at_ns_.store(now_ns, kRelaxed);
-  messages_.fetch_add(1, kRelaxed);
-  valid_.store(true, kRelaxed);
+      s.expected_packet_rate ? static_cast<float>(*s.expected_packet_rate) : RadarHealthSnapshot::kNa, kStore);
+  hottest_.store(s.hottest_c.value_or(RadarHealthSnapshot::kNa), kStore);
+  encoder_errors_.store(s.encoder_errors ? *s.encoder_errors : -1, kStore);
+  at_ns_.store(now_ns, kStore);
+  messages_.fetch_add(1, kStore);
+  valid_.store(true, kStore);
   seq_.fetch_add(1, std::memory_order_release);
 }
 
 void RadarHealthBoard::forget() noexcept {
   seq_.fetch_add(1, std::memory_order_acq_rel);
-  valid_.store(false, kRelaxed);
+  valid_.store(false, kStore);
   seq_.fetch_add(1, std::memory_order_release);
 }
 
@@ -66,26 +70,25 @@ RadarHealthSnapshot RadarHealthBoard::read(std::int64_t now_ns, std::int64_t tim
       continue;
     }
     h = RadarHealthSnapshot{};
-    h.messages = messages_.load(kRelaxed);
-    const bool valid = valid_.load(kRelaxed);
-    const std::int64_t at = at_ns_.load(kRelaxed);
+    h.messages = messages_.load(kLoad);
+    const bool valid = valid_.load(kLoad);
+    const std::int64_t at = at_ns_.load(kLoad);
     h.known = valid && now_ns - at <= timeout_ns;
     if (h.known) {
-      h.status = static_cast<cc::RadarHealth>(status_.load(kRelaxed));
-      const std::uint8_t w = worst_.load(kRelaxed);
+      h.status = static_cast<cc::RadarHealth>(status_.load(kLoad));
+      const std::uint8_t w = worst_.load(kLoad);
       if (w < cc::kHealthFieldCount) h.worst_field = static_cast<cc::HealthField>(w);
-      const std::uint8_t t = transmitting_.load(kRelaxed);
+      const std::uint8_t t = transmitting_.load(kLoad);
       if (t < 2) h.transmitting = t == 1;
-      h.rotation_hz = rotation_.load(kRelaxed);
-      h.expected_rotation_hz = expected_rotation_.load(kRelaxed);
-      h.packet_rate = packet_rate_.load(kRelaxed);
-      h.expected_packet_rate = expected_packet_rate_.load(kRelaxed);
-      h.hottest_c = hottest_.load(kRelaxed);
-      const std::int64_t e = encoder_errors_.load(kRelaxed);
+      h.rotation_hz = rotation_.load(kLoad);
+      h.expected_rotation_hz = expected_rotation_.load(kLoad);
+      h.packet_rate = packet_rate_.load(kLoad);
+      h.expected_packet_rate = expected_packet_rate_.load(kLoad);
+      h.hottest_c = hottest_.load(kLoad);
+      const std::int64_t e = encoder_errors_.load(kLoad);
       if (e >= 0) h.encoder_errors = static_cast<std::int32_t>(e);
     }
-    std::atomic_thread_fence(std::memory_order_acquire);
-    if (seq_.load(kRelaxed) == before) return h;
+    if (seq_.load(std::memory_order_acquire) == before) return h;
   }
 }
 

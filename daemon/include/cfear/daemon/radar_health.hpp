@@ -1,7 +1,7 @@
 #pragma once
 // The radar's latest Health (Navtech message 40), handed from the rx thread to the output
 // thread (CAN, GPIO) and the supervisor (STATUS, log). One writer (rx), any number of readers:
-// a sequence lock over relaxed atomics, so readers never block the rx thread and always see
+// a sequence lock over release/acquire atomics, so readers never block the rx thread and always see
 // the fields of one message together. No allocation.
 #include <atomic>
 #include <cmath>
