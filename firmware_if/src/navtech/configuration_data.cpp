@@ -17,44 +17,32 @@ using protobuf::Writer;
 namespace {
 
 Error decode_model(std::span<const std::uint8_t> bytes, RadarModel& m, std::uint32_t& skipped) {
-  Reader r(bytes);
-  Field f;
-  while (!r.done()) {
-    if (const Error e = r.next(f); e != Error::None) return e;
-    bool ok = false;
+  return protobuf::for_each_field(bytes, skipped, [&m](const Field& f) {
     switch (f.number) {
-      case 1: ok = pb::set(f, m.id); break;
-      case 2: ok = pb::set(f, m.name); break;
-      case 3: ok = pb::set(f, m.unique_id); break;
-      case 4: ok = pb::set(f, m.range_in_metres); break;
-      case 5: ok = pb::set(f, m.profile_id); break;
-      default: break;
+      case 1: return pb::set(f, m.id);
+      case 2: return pb::set(f, m.name);
+      case 3: return pb::set(f, m.unique_id);
+      case 4: return pb::set(f, m.range_in_metres);
+      case 5: return pb::set(f, m.profile_id);
+      default: return false;
     }
-    if (!ok) ++skipped;
-  }
-  return Error::None;
+  });
 }
 
 Error decode_versions(std::span<const std::uint8_t> bytes, SoftwareVersions& v, std::uint32_t& skipped) {
-  Reader r(bytes);
-  Field f;
-  while (!r.done()) {
-    if (const Error e = r.next(f); e != Error::None) return e;
-    bool ok = false;
+  return protobuf::for_each_field(bytes, skipped, [&v](const Field& f) {
     switch (f.number) {
-      case 1: ok = pb::set(f, v.os); break;
-      case 2: ok = pb::set(f, v.firmware); break;
-      case 3: ok = pb::set(f, v.ui); break;
-      case 4: ok = pb::set(f, v.onboard_os); break;
-      case 5: ok = pb::set(f, v.onboard_firmware); break;
-      case 6: ok = pb::set(f, v.radar_fpga); break;
-      case 7: ok = pb::set(f, v.analogue_board_fpga); break;
-      case 8: ok = pb::set(f, v.digital_board_fpga); break;
-      default: break;
+      case 1: return pb::set(f, v.os);
+      case 2: return pb::set(f, v.firmware);
+      case 3: return pb::set(f, v.ui);
+      case 4: return pb::set(f, v.onboard_os);
+      case 5: return pb::set(f, v.onboard_firmware);
+      case 6: return pb::set(f, v.radar_fpga);
+      case 7: return pb::set(f, v.analogue_board_fpga);
+      case 8: return pb::set(f, v.digital_board_fpga);
+      default: return false;
     }
-    if (!ok) ++skipped;
-  }
-  return Error::None;
+  });
 }
 
 // radarfeatures: a flag set. Accepts one varint, repeats (OR-ed) and the packed form.

@@ -34,25 +34,19 @@ HealthStatus health_status_from_raw(std::int32_t raw) noexcept {
 namespace {
 
 Error decode_info(std::span<const std::uint8_t> bytes, HealthInfo& h, std::uint32_t& skipped) {
-  Reader r(bytes);
-  Field f;
-  while (!r.done()) {
-    if (const Error e = r.next(f); e != Error::None) return e;
-    bool ok = false;
+  return protobuf::for_each_field(bytes, skipped, [&h](const Field& f) {
     switch (f.number) {
-      case 1: ok = pb::set(f, h.min_value); break;
-      case 2: ok = pb::set(f, h.max_value); break;
-      case 3: ok = pb::set(f, h.value); break;
-      case 4: ok = pb::set(f, h.delta); break;
-      case 5: ok = pb::set(f, h.status); break;
-      case 6: ok = pb::set(f, h.warn_allowance); break;
-      case 7: ok = pb::set(f, h.alarm_allowance); break;
-      case 8: ok = pb::set(f, h.clear_allowance); break;
-      default: break;
+      case 1: return pb::set(f, h.min_value);
+      case 2: return pb::set(f, h.max_value);
+      case 3: return pb::set(f, h.value);
+      case 4: return pb::set(f, h.delta);
+      case 5: return pb::set(f, h.status);
+      case 6: return pb::set(f, h.warn_allowance);
+      case 7: return pb::set(f, h.alarm_allowance);
+      case 8: return pb::set(f, h.clear_allowance);
+      default: return false;
     }
-    if (!ok) ++skipped;
-  }
-  return Error::None;
+  });
 }
 
 void put_info(Writer& w, std::uint32_t n, const std::optional<HealthInfo>& info) {

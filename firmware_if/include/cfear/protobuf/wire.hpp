@@ -66,6 +66,20 @@ class Reader {
   std::span<const std::uint8_t> rest_;
 };
 
+// Walks the fields of one message: `on_field(const Field&)` returns whether it took the field
+// (false: unknown or of the wrong wire type, counted in `skipped`). Stops at the first
+// wire-format error and returns it.
+template <typename OnField>
+Error for_each_field(std::span<const std::uint8_t> message, std::uint32_t& skipped, OnField&& on_field) noexcept {
+  Reader r(message);
+  Field f;
+  while (!r.done()) {
+    if (const Error e = r.next(f); e != Error::None) return e;
+    if (!on_field(f)) ++skipped;
+  }
+  return Error::None;
+}
+
 // Reads one varint from the front of `bytes`; returns bytes consumed, 0 when truncated and
 // kMaxVarintSize + 1 when it overflows 64 bits.
 std::size_t read_varint(std::span<const std::uint8_t> bytes, std::uint64_t& value) noexcept;
