@@ -30,6 +30,9 @@ struct ReceivedMessage {
   double t = 0;  // seconds since the client connected
 };
 
+// A receive condition that never ends the read early: read until the server closes.
+inline bool until_eof(const std::vector<ReceivedMessage>&) { return false; }
+
 class ColossusClient {
  public:
   explicit ColossusClient(std::uint16_t port) {

@@ -9,6 +9,13 @@
 
 namespace cfear::test {
 
+// A fake radar that sends as fast as the socket takes it: these tests need no real time.
+inline serve::FakeRadarOptions fast_options() {
+  serve::FakeRadarOptions o;
+  o.realtime = false;
+  return o;
+}
+
 class ServerThread {
  public:
   ServerThread(serve::FakeRadarOptions options, SynthRadar radar, std::uint32_t scans) {

@@ -12,15 +12,10 @@ using cfear::navtech::MessageType;
 using test::ColossusClient;
 using test::ReceivedMessage;
 using test::ServerThread;
+using test::until_eof;
 using test::SynthRadar;
 
 namespace {
-serve::FakeRadarOptions fast() {
-  serve::FakeRadarOptions o;
-  o.realtime = false;
-  return o;
-}
-auto until_eof = [](const std::vector<ReceivedMessage>&) { return false; };
 std::function<bool(const std::vector<ReceivedMessage>&)> until_fft(std::size_t n) {
   return [n](const std::vector<ReceivedMessage>& m) {
     std::size_t c = 0;
@@ -32,7 +27,7 @@ std::function<bool(const std::vector<ReceivedMessage>&)> until_fft(std::size_t n
 
 TEST_CASE("serve sends the configuration first and streams only after start_fft_data") {
   const SynthRadar radar;
-  ServerThread server(fast(), radar, 3);
+  ServerThread server(test::fast_options(), radar, 3);
   ColossusClient client(server.port());
   client.receive([](const auto& m) { return !m.empty(); }, 2.0);
   REQUIRE_FALSE(client.messages.empty());
@@ -137,7 +132,7 @@ TEST_CASE("serve streams to several clients and refuses more than max_clients") 
 
 TEST_CASE("serve loops with increasing stamps and stops cleanly on request") {
   const SynthRadar radar;
-  serve::FakeRadarOptions o = fast();
+  serve::FakeRadarOptions o = test::fast_options();
   o.loop = true;
   ServerThread server(o, radar, 2);
   ColossusClient client(server.port());
@@ -158,7 +153,7 @@ TEST_CASE("serve loops with increasing stamps and stops cleanly on request") {
 }
 
 TEST_CASE("fault: drop the connection after N packets") {
-  serve::FakeRadarOptions o = fast();
+  serve::FakeRadarOptions o = test::fast_options();
   o.faults.drop_after = 50;
   ServerThread server(o, SynthRadar{}, 3);
   ColossusClient client(server.port());
@@ -178,7 +173,7 @@ TEST_CASE("fault: drop the connection after N packets") {
 }
 
 TEST_CASE("fault: garbage between packets is skipped by a resynchronising decoder") {
-  serve::FakeRadarOptions o = fast();
+  serve::FakeRadarOptions o = test::fast_options();
   o.faults.garbage_every = 10;
   ServerThread server(o, SynthRadar{}, 3);
   ColossusClient client(server.port());
@@ -191,7 +186,7 @@ TEST_CASE("fault: garbage between packets is skipped by a resynchronising decode
 }
 
 TEST_CASE("fault: a truncated message costs the client at most a few packets") {
-  serve::FakeRadarOptions o = fast();
+  serve::FakeRadarOptions o = test::fast_options();
   o.faults.truncate_at = 20;
   ServerThread server(o, SynthRadar{}, 3);
   ColossusClient client(server.port());
@@ -204,7 +199,7 @@ TEST_CASE("fault: a truncated message costs the client at most a few packets") {
 }
 
 TEST_CASE("fault: stall sends nothing for the given time") {
-  serve::FakeRadarOptions o = fast();
+  serve::FakeRadarOptions o = test::fast_options();
   o.faults.stall_at = 30;
   o.faults.stall_ms = 400;
   ServerThread server(o, SynthRadar{}, 2);
@@ -218,7 +213,7 @@ TEST_CASE("fault: stall sends nothing for the given time") {
 }
 
 TEST_CASE("fault: sweep counter reset, duplicated and reordered packets") {
-  serve::FakeRadarOptions o = fast();
+  serve::FakeRadarOptions o = test::fast_options();
   o.faults.reset_sweep_at = 40;
   o.faults.duplicate_every = 25;
   o.faults.reorder_every = 60;

@@ -11,20 +11,12 @@ using cfear::navtech::MessageType;
 using test::ColossusClient;
 using test::ReceivedMessage;
 using test::ServerThread;
+using test::until_eof;
 using test::SynthRadar;
-
-namespace {
-serve::FakeRadarOptions fast() {
-  serve::FakeRadarOptions o;
-  o.realtime = false;
-  return o;
-}
-auto until_eof = [](const std::vector<ReceivedMessage>&) { return false; };
-}  // namespace
 
 TEST_CASE("fault: the radar clock steps by clock_step_ms at packet N, once, in either direction") {
   for (const std::int64_t step_ms : {std::int64_t{180'000}, std::int64_t{-180'000}}) {
-    serve::FakeRadarOptions o = fast();
+    serve::FakeRadarOptions o = test::fast_options();
     o.faults.clock_step_at = 150;
     o.faults.clock_step_ms = step_ms;
     ServerThread server(o, SynthRadar{}, 3);
@@ -46,7 +38,7 @@ TEST_CASE("fault: the radar clock steps by clock_step_ms at packet N, once, in e
 }
 
 TEST_CASE("restamp with a stamp origin: the first packet carries the origin") {
-  serve::FakeRadarOptions o = fast();
+  serve::FakeRadarOptions o = test::fast_options();
   o.restamp = true;
   o.stamp_origin_ns = 4'000'000'000'000'000'000;  // year 2096, far from the wall clock
   ServerThread server(o, SynthRadar{}, 2);
@@ -61,14 +53,14 @@ TEST_CASE("restamp with a stamp origin: the first packet carries the origin") {
 
 TEST_CASE("scans_delivered: per connection, one per scan begun, one more after a sweep reset mid-scan") {
   SECTION("one client, no fault: every scan") {
-    ServerThread server(fast(), SynthRadar{}, 3);
+    ServerThread server(test::fast_options(), SynthRadar{}, 3);
     ColossusClient client(server.port());
     client.send_command(MessageType::StartFftData);
     client.receive(until_eof, 5.0);
     CHECK(server.stop().scans_delivered == 3);
   }
   SECTION("a sweep reset in the middle of scan 2 splits it for the client's assembler") {
-    serve::FakeRadarOptions o = fast();
+    serve::FakeRadarOptions o = test::fast_options();
     o.faults.reset_sweep_at = 150;  // packet 50 of the 100 of scan 2
     ServerThread server(o, SynthRadar{}, 3);
     ColossusClient client(server.port());
@@ -77,7 +69,7 @@ TEST_CASE("scans_delivered: per connection, one per scan begun, one more after a
     CHECK(server.stop().scans_delivered == 4);
   }
   SECTION("a reconnect in the middle of a scan: its rest counts again on the new connection") {
-    serve::FakeRadarOptions o = fast();
+    serve::FakeRadarOptions o = test::fast_options();
     o.faults.drop_after = 150;
     ServerThread server(o, SynthRadar{}, 3);
     ColossusClient first(server.port());
