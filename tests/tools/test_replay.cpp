@@ -11,9 +11,12 @@
 #include "replay.hpp"
 #include "support/shared_data.hpp"
 #include "synthetic_oxford.hpp"
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
 
 using namespace cfear;
+using test::run_cli;
+using test::slurp;
 using Catch::Matchers::Contains;
 
 namespace {
@@ -25,25 +28,9 @@ std::vector<std::string> lines_of(const std::filesystem::path& file) {
   return lines;
 }
 
-std::string slurp(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 double yaw_of(const Eigen::Isometry3d& pose) { return std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)); }
 
 // Runs the cfear executable; returns its exit status, stderr in `err`.
-int run_cli(const std::string& args, const test::TempDir& tmp, std::string& err) {
-  const auto err_file = tmp / "stderr.txt";
-  const std::string command = std::string(CFEAR_CLI_PATH) + " " + args + " > " + (tmp / "stdout.txt").string() +
-                              " 2> " + err_file.string();
-  const int status = std::system(command.c_str());
-  err = slurp(err_file);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 }  // namespace
 
 TEST_CASE("replay follows a simulated Oxford drive and writes poses and a per-scan CSV") {

@@ -11,30 +11,13 @@
 #include "json_reader.hpp"
 #include "replay_bench.hpp"
 #include "synthetic_oxford.hpp"
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
 
 using namespace cfear;
+using test::run_cli;
+using test::slurp;
 using Catch::Matchers::Contains;
-
-namespace {
-
-std::string slurp(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int run_cli(const std::string& args, const test::TempDir& tmp, std::string& err) {
-  const auto err_file = tmp / "stderr.txt";
-  const std::string command = std::string(CFEAR_CLI_PATH) + " " + args + " > " + (tmp / "stdout.txt").string() +
-                              " 2> " + err_file.string();
-  const int status = std::system(command.c_str());
-  err = slurp(err_file);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-}  // namespace
 
 TEST_CASE("replay --bench writes JSON that parses, with one sample per scan and pass, stages in order") {
   test::TempDir tmp;
