@@ -95,6 +95,8 @@ constexpr std::array kEntries{
     entry<&C::filter, &FilterParams::max_range_m>("filter.max_range_m", "m", "farthest bin centre kept"),
     entry<&C::motion, &MotionParams::compensate>("motion.compensate", "",
                                                  "de-skew points with the per-azimuth timestamps"),
+    entry<&C::motion, &MotionParams::refine_moves_points>("motion.refine_moves_points", "",
+        "a refinement pass moves the surface points instead of extracting them again"),
     entry<&C::motion, &MotionParams::refine_passes>("motion.refine_passes", "",
                                                     "extra de-skew + registration passes when the velocity changed"),
     entry<&C::surface, &SurfaceParams::resolution_m>("surface.resolution_m", "m",
@@ -124,6 +126,8 @@ constexpr std::array kEntries{
                                                          kSolverChoices),
     entry<&C::registration, &RegistrationParams::inner_iterations>("registration.inner_iterations", "",
                                                                    "solver iterations per outer pass"),
+    entry<&C::registration, &RegistrationParams::function_tolerance>(
+        "registration.function_tolerance", "", "a step lowering the cost by less than this fraction ends a pass"),
     entry<&C::registration, &RegistrationParams::min_outer_passes>("registration.min_outer_passes", "",
                                                                    "re-association passes at least"),
     entry<&C::registration, &RegistrationParams::max_outer_passes>("registration.max_outer_passes", "",
@@ -277,7 +281,14 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
   c.registration.weighting = Weighting::Similarity;
   c.keyframes.translation_m = 1.5;
   c.keyframes.rotation_deg = 5.0;
+  // The published configurations iterate to convergence and extract the surface points again
+  // on a refinement pass, as they did when their accuracy figures (docs/accuracy.md) were
+  // established; the two shortcuts of the speed work are the default's, chosen with it.
+  c.registration.function_tolerance = 1.0e-12;
+  c.motion.refine_moves_points = false;
   if (name == "cfeard") {
+    c.registration.function_tolerance = 1.0e-6;
+    c.motion.refine_moves_points = true;
     // Ours, chosen on the accuracy suite's tuning half (docs/accuracy.md): CFEAR-3's front
     // end (r = 3 m, intensity-weighted surfaces, 4 keyframes) with k = 20 (half the cost of
     // k = 40, inside the CPU budget); the hybrid cost: point-to-distribution for blob-like
@@ -383,6 +394,7 @@ std::optional<std::string> validate(const Config& config) {
       double_in("registration.association_radius_m", r.association_radius_m, 0.0, 50.0, true),
       double_in("registration.normal_agreement_deg", r.normal_agreement_deg, 0.0, 180.0, false),
       uint_in("registration.inner_iterations", r.inner_iterations, 1, 1000),
+      double_in("registration.function_tolerance", r.function_tolerance, 0.0, 1.0, false),
       uint_in("registration.min_outer_passes", r.min_outer_passes, 1, 100),
       uint_in("registration.max_outer_passes", r.max_outer_passes, r.min_outer_passes, 100),
       double_in("registration.min_relative_improvement", r.min_relative_improvement, 0.0, 1.0, false),

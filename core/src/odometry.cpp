@@ -202,13 +202,14 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
       const bool redo_keyframe = first_provisional && keyframes.size() == 1;
       if (!redo_keyframe && !skew_differs(measured, deskew, half_sweep)) break;
       if (redo_keyframe) rebuild_first_keyframe(measured);
-      if (velocity_known) {
+      if (velocity_known && config.motion.refine_moves_points) {
         // A known velocity changes little from scan to scan: moving the surface points is
-        // as good as extracting them again, and costs nothing next to it.
+        // nearly as good as extracting them again, and costs nothing next to it.
         redeskew_surface(m, deskew, measured);
       } else {
         // From no velocity to the measured one the skew changes by metres, also within one
-        // neighbourhood: de-skew the points again and extract the surface points anew.
+        // neighbourhood (and the published presets always do this): de-skew the points again
+        // and extract the surface points anew.
         m = surface_points(filtered, measured, stamp);
         result.surface_point_count = m;
       }

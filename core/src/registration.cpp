@@ -227,9 +227,7 @@ double Registration::solve(SE2& x, const RegistrationParams& params, const SE2* 
       g = gc;
       cost = cost_c;
       lambda = std::max(lambda * 0.1, 1e-9);
-      // Converged as Ceres (the published implementation's solver) judges it by default: the
-      // step changed the cost by less than 1e-6 of itself.
-      if (small_step || gain <= 1e-6 * cost) break;
+      if (small_step || gain <= params.function_tolerance * cost) break;
     } else {
       if (!lm || small_step) break;
       lambda *= 10.0;

@@ -40,6 +40,9 @@ TEST_CASE("presets equal the published configurations", "[config]") {
     CHECK(c.registration.weighting == Weighting::Similarity);
     CHECK(c.keyframes.translation_m == 1.5);
     CHECK(c.keyframes.rotation_deg == 5.0);
+    // As when their figures were established: iterate to convergence, extract again on refinement.
+    CHECK(c.registration.function_tolerance == 1.0e-12);
+    CHECK_FALSE(c.motion.refine_moves_points);
     CHECK(c.capacity.max_bins >= 3768);
     CHECK(c.capacity.max_points >= c.capacity.max_azimuths * c.filter.k);
     CHECK_FALSE(validate(c));
@@ -55,7 +58,7 @@ TEST_CASE("presets equal the published configurations", "[config]") {
   CHECK_FALSE(validate(Config{}));
 }
 
-TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the hybrid cost, Cauchy, 3 m radius, the prior and lock; the default", "[config]") {
+TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the hybrid cost, Cauchy, 3 m radius, the prior and lock, and the speed work's shortcuts; the default", "[config]") {
   const auto ours = preset("cfeard");
   const auto c3 = preset("cfear-3");
   REQUIRE(ours);
@@ -68,6 +71,8 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the hybrid cost
   CHECK(ours->registration.prior_weight == 1.0);
   CHECK(ours->registration.lock_information == 2.0);
   CHECK(ours->filter.k == 20);
+  CHECK(ours->registration.function_tolerance == 1.0e-6);  // the speed work's two shortcuts
+  CHECK(ours->motion.refine_moves_points);
   CHECK(c3->registration.association_radius_m == 2.0);  // the papers' radius
   CHECK(c3->filter.k == 40);
   // Everything else is CFEAR-3's.
@@ -78,6 +83,8 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the hybrid cost
   same.registration.prior_weight = c3->registration.prior_weight;
   same.registration.lock_information = c3->registration.lock_information;
   same.filter.k = c3->filter.k;
+  same.registration.function_tolerance = c3->registration.function_tolerance;
+  same.motion.refine_moves_points = c3->motion.refine_moves_points;
   same.capacity.max_points = c3->capacity.max_points;  // follows k
   for (const ParamInfo& p : parameters()) {
     INFO(p.name);

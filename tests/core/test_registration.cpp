@@ -86,6 +86,28 @@ TEST_CASE("registration recovers a known motion with each cost", "[registration]
   }
 }
 
+TEST_CASE("the function tolerance ends the inner iterations: a loose one stops sooner, a tight one is no less accurate", "[registration]") {
+  const auto world = test::walls_and_poles();
+  SurfaceParams sp;
+  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
+  const SE2 truth{1.3, -0.4, 3.0 * kDeg};
+  const auto source = moved(target, truth);
+  auto run = [&](double tolerance) {
+    RegistrationParams rp;
+    rp.cost = Cost::P2P;
+    rp.function_tolerance = tolerance;
+    Setup s;
+    return register_once(s, target, source, SE2{}, rp);
+  };
+  const auto loose = run(0.5);
+  const auto tight = run(1.0e-12);
+  REQUIRE(loose.converged);
+  REQUIRE(tight.converged);
+  CHECK(loose.iterations < tight.iterations);
+  CHECK(std::hypot(tight.pose.x - truth.x, tight.pose.y - truth.y) <=
+        std::hypot(loose.pose.x - truth.x, loose.pose.y - truth.y) + 1e-9);
+}
+
 TEST_CASE("registration between independently extracted scans (P2L)", "[registration]") {
   // Both scans see the same walls but their grids fall differently on them.
   const auto world = test::walls_and_poles();

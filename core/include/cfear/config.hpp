@@ -43,6 +43,11 @@ struct MotionParams {
   // After registration the scan's own velocity is known better than the prediction was;
   // when it differs enough to change the skew, de-skew and register again (at most this often).
   std::uint32_t refine_passes = 1;
+  // A refinement pass moves the surface points by the change of velocity instead of
+  // de-skewing the filtered points again and extracting them anew: a fraction of the cost,
+  // and equal to it but for the few points whose neighbourhood the small change reshapes.
+  // Only once a velocity is known; the first pass after "no motion" always extracts again.
+  bool refine_moves_points = true;
 };
 
 struct SurfaceParams {
@@ -63,6 +68,9 @@ struct RegistrationParams {
   Weighting weighting = Weighting::Similarity;
   Solver solver = Solver::LevenbergMarquardt;
   std::uint32_t inner_iterations = 20;
+  // Inner iterations stop once a step lowers the cost by less than this fraction of it
+  // (Ceres' default function tolerance, which the published implementation runs with).
+  double function_tolerance = 1.0e-6;
   std::uint32_t min_outer_passes = 3;
   std::uint32_t max_outer_passes = 8;
   double min_relative_improvement = 1.0e-5;
