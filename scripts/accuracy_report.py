@@ -68,8 +68,10 @@ def suite_tables(args, sequences):
     for half in halves:
         names = [n for n, _ in sequences if half_of(n) == half]
         lines.append(f"\n### {half.capitalize()} half ({len(names)} sequences)\n")
-        lines.append("| preset | trans. % | rot. deg/100 m | worst trans. % | lost | degraded / prediction-only scans | median ms |")
-        lines.append("|---|---|---|---|---|---|---|")
+        # A lost sequence's error says only how far it wandered off: the mean over the
+        # sequences a preset tracked is the figure to compare, beside its lost count.
+        lines.append("| preset | trans. % | trans. % of tracked | rot. deg/100 m | worst trans. % | lost | degraded / prediction-only scans | median ms |")
+        lines.append("|---|---|---|---|---|---|---|---|")
         means = {}
         for p in presets:
             rs = [res[(p, n)] for n in names if res[(p, n)]]
@@ -77,7 +79,9 @@ def suite_tables(args, sequences):
             if not ok:
                 continue
             means[p] = statistics.fmean(r["trans"] for r in ok)
-            lines.append(f"| {p} | {means[p]:.2f} | {statistics.fmean(r['rot'] for r in ok):.2f} | "
+            tracked = [r["trans"] for r in ok if not r["lost"]]
+            lines.append(f"| {p} | {means[p]:.2f} | {num(statistics.fmean(tracked) if tracked else None)} | "
+                         f"{statistics.fmean(r['rot'] for r in ok):.2f} | "
                          f"{max(r['trans'] for r in ok):.2f} | {sum(r['lost'] for r in rs)} of {len(rs)} | "
                          f"{sum(r['degraded'] for r in rs)} / {sum(r['pred'] for r in rs)} | "
                          f"{statistics.median(r['median_ms'] for r in ok):.2f} |")
