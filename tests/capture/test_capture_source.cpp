@@ -2,8 +2,10 @@
 // mid-stream start; reordered/duplicated packets; truncated files; clear errors.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "cfear/capture/capture_source.hpp"
 #include "cfear/capture/native_writer.hpp"
@@ -321,4 +323,67 @@ TEST_CASE("a capture with an undecodable protobuf uses the fixed bytes and says 
   check_scan(radar, scans[0], 0);  // 0.0438 m from the fixed bytes
   CHECK(any_note(*src, "not decodable"));
   CHECK(any_note(*src, "runs past the end"));
+}
+
+TEST_CASE("a capture begun mid-stream takes its bin count from the first FFT packet with bins") {
+  // Found by fuzz_capture: an empty FFT packet first made the assumed geometry 0 bins, so every
+  // later packet was dropped as oversized and the scans had no bins.
+  const SynthRadar radar;
+  auto msgs = radar.messages(3);
+  msgs.erase(msgs.begin());  // no configuration message
+  cfear::navtech::FftData empty;
+  empty.sweep_counter = 40000;
+  empty.azimuth = 2800;
+  std::vector<std::uint8_t> e(cfear::navtech::fft_message_size(0, cfear::navtech::BinDepth::Bits8));
+  e.resize(cfear::navtech::encode_fft_data(e, empty));
+  REQUIRE_FALSE(e.empty());
+  msgs.insert(msgs.begin(), e);
+  const auto native = temp_file("empty-first.cfcap");
+  write_native(native, SynthRadar::concat(msgs), 1000);
+  CaptureOptions options;
+  options.fallback_sensor.azimuths = radar.azimuths;
+  CaptureSource src(native, options);
+  CHECK(src.assumed_configuration());
+  CHECK(src.sensor().bins == radar.bins);
+  const auto scans = read_all(src);
+  REQUIRE(scans.size() == 3);
+  for (std::uint32_t r = 0; r < 3; ++r) check_scan(radar, scans[r], r);
+  CHECK(src.stats().fft_packets == 301);
+  CHECK(src.stats().fft_oversized == 0);
+
+  // Only empty FFT packets: no geometry, a clear error.
+  const auto only_empty = temp_file("only-empty.cfcap");
+  write_native(only_empty, SynthRadar::concat({e, e}), 1000);
+  CHECK_THROWS_WITH(CaptureSource(only_empty), Catch::Contains("no radar data"));
+}
+
+TEST_CASE("packets without radar time take their record's stamp and the scan stamp stays between the extremes") {
+  // FFT packets with a zero NTP time are stamped with the time their bytes were received; in a
+  // corrupt native capture those can be anything, and the scan's mid-sweep stamp must not
+  // overflow between the two extremes.
+  SynthRadar radar;
+  radar.azimuths = 8;
+  radar.bins = 4;
+  std::vector<std::vector<std::uint8_t>> msgs{radar.configuration()};
+  for (std::uint32_t a = 0; a < radar.azimuths; ++a) {
+    auto m = radar.fft(0, a, static_cast<std::uint16_t>(a));
+    std::fill(m.begin() + 22 + 6, m.begin() + 22 + 14, std::uint8_t{0});  // ntp seconds, split seconds
+    msgs.push_back(m);
+  }
+  const auto native = temp_file("extreme-stamps.cfcap");
+  {
+    NativeWriter w(native, {});
+    w.append(0, msgs[0]);
+    for (std::size_t i = 1; i < msgs.size(); ++i)
+      w.append(i == 1 ? std::numeric_limits<std::int64_t>::min() + 1 : std::numeric_limits<std::int64_t>::max(),
+               msgs[i]);
+  }
+  CaptureSource src(native);
+  const auto scans = read_all(src);
+  REQUIRE(scans.size() == 1);
+  const OwnedScan& s = scans[0];
+  REQUIRE(s.azimuths == radar.azimuths);
+  CHECK(s.stamp_ns.front() == std::numeric_limits<std::int64_t>::min() + 1);
+  CHECK(s.stamp_ns.back() == std::numeric_limits<std::int64_t>::max());
+  CHECK(s.scan_stamp_ns == 0);  // the midpoint of -(2^63 - 1) and 2^63 - 1
 }

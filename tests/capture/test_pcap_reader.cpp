@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <vector>
 
 #include "cfear/capture/pcap_reader.hpp"
@@ -214,4 +215,65 @@ TEST_CASE("a truncated pcap replays the packets before the cut and reports it") 
   const Read r = read_all(p);
   CHECK(r.bytes == std::vector<std::uint8_t>(data.begin(), data.begin() + 9000));
   CHECK_THAT(r.truncation, Catch::Contains("cut off") && Catch::Contains("truncated"));
+}
+
+TEST_CASE("a record with a wire length below its captured length is read at its captured length") {
+  // Found by fuzz_capture: a wire length shorter than the TCP header made the payload span run
+  // backwards (a huge size, read out of bounds). libpcap passes such a record on unchanged.
+  const auto data = stream(1500, 3);
+  const auto p = temp_file("short-wire.pcap");
+  {
+    PcapBuilder b(p, DLT_EN10MB);
+    write_connection(b, TcpFlow{}, data, 1, 500, 1, false, false);  // 3 segments, no SYN/FIN
+  }
+  std::vector<std::uint8_t> file(fs::file_size(p));
+  {
+    std::ifstream in(p, std::ios::binary);
+    in.read(reinterpret_cast<char*>(file.data()), static_cast<std::streamsize>(file.size()));
+  }
+  // The first record's header follows the 24-byte file header: ts_sec, ts_frac, caplen, len,
+  // in the writer's byte order (the magic says which).
+  const bool little = file[0] == 0xD4 || file[0] == 0x4D;
+  for (const std::uint32_t wire_len : {1u, 40u}) {  // inside the link header; inside the TCP header
+    INFO("wire length " << wire_len);
+    for (int i = 0; i < 4; ++i)
+      file[24 + 12 + static_cast<std::size_t>(i)] =
+          static_cast<std::uint8_t>(wire_len >> (8 * (little ? i : 3 - i)));
+    {
+      std::ofstream out(p, std::ios::binary | std::ios::trunc);
+      out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+    }
+    const Read r = read_all(p);
+    CHECK(r.bytes == data);  // the IP length, fully captured, says where the payload ends
+    CHECK(r.discontinuities.empty());
+    CHECK(r.stats.tcp.gap_bytes == 0);
+  }
+}
+
+TEST_CASE("pcapng stamps beyond the int64 nanosecond range saturate") {
+  // Found by fuzz_capture: a pcapng stamp in seconds of 1.7e12 overflowed the conversion to ns.
+  const auto data = stream(1200, 4);
+  const auto p = temp_file("far-future.pcapng");
+  {
+    PcapBuilder b(p, DLT_EN10MB, 262144, true);
+    write_connection(b, TcpFlow{}, data, 1, 400, 1'700'000'000'000'000'000);
+  }
+  std::vector<std::uint8_t> file(fs::file_size(p));
+  {
+    std::ifstream in(p, std::ios::binary);
+    in.read(reinterpret_cast<char*>(file.data()), static_cast<std::streamsize>(file.size()));
+  }
+  // The interface's if_tsresol value (after the 28-byte section header block, the interface
+  // block's 8-byte head, link type, snaplen and the option's code and length): 10^0, seconds.
+  REQUIRE(file[44] == 9);
+  REQUIRE(file[48] == 9);
+  file[48] = 0;
+  {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+  }
+  const Read r = read_all(p);
+  CHECK(r.bytes == data);
+  REQUIRE_FALSE(r.stamps.empty());
+  for (const std::int64_t s : r.stamps) CHECK(s == std::numeric_limits<std::int64_t>::max());
 }

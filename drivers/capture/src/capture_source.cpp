@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <numeric>
 
 #include "cfear/navtech/configuration_data.hpp"
 #include "cfear/navtech/stream_decoder.hpp"
@@ -27,7 +28,7 @@ CaptureSource::CaptureSource(const std::filesystem::path& path, CaptureOptions o
   while (!configured_ && !ended_) pump();
   if (!configured_)
     throw SourceError(path_ + ": no radar data (" + std::string(stream_->format_name()) +
-                      " holds no configuration or FFT message)");
+                      " holds no configuration message or FFT packet with bins)");
 }
 
 CaptureSource::~CaptureSource() = default;
@@ -181,6 +182,9 @@ CaptureSource::Event CaptureSource::pump() {
       ++stats_.fft_packets;
       const nt::FftData& f = m.fft;
       if (!configured_) {
+        // Only a packet with bins can say how many there are (an empty one would make every
+        // later packet oversized): until one comes, packets are counted and skipped.
+        if (f.bin_count() == 0) return Event::None;
         datasets::SensorInfo s = options_.fallback_sensor;
         s.bins = static_cast<std::uint32_t>(f.bin_count());
         notes_.push_back("capture has no configuration message before the first FFT packet; assumed " +
@@ -229,7 +233,9 @@ void CaptureSource::take(const assembly::AssembledScan& scan, datasets::OwnedSca
   out.azimuth_rad.assign(v.azimuth_rad, v.azimuth_rad + rows);
   out.stamp_ns.assign(v.stamp_ns, v.stamp_ns + rows);
   out.valid.assign(rows, 1);  // compacted: every row was received
-  out.scan_stamp_ns = rows > 0 ? v.stamp_ns[0] + (v.stamp_ns[rows - 1] - v.stamp_ns[0]) / 2 : 0;
+  // first + (last - first) / 2 without overflow: stamps taken from a corrupt capture's records
+  // can be anything.
+  out.scan_stamp_ns = rows > 0 ? std::midpoint(v.stamp_ns[0], v.stamp_ns[rows - 1]) : 0;
   out.range_resolution_m = v.range_resolution_m;
   out.range_offset_m = v.range_offset_m;
   out.restart = scan.reset;

@@ -2,8 +2,10 @@
 
 #include <pcap/pcap.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
+#include <limits>
 #include <optional>
 
 #include "bytes.hpp"
@@ -120,11 +122,27 @@ Parse parse_frame(int dlt, const std::uint8_t* p, std::size_t caplen, std::size_
   const std::size_t start = off + doff;
   // Ethernet pads short frames: the IP length, not the frame length, says where data ends.
   const std::size_t end = ip_end > start ? ip_end : start;
-  const std::size_t frame_end = std::min(end, wirelen);
+  // A record claiming fewer bytes on the wire than it captured (corrupt; libpcap passes it
+  // on) is taken at its captured length, so the payload never extends before its start.
+  const std::size_t frame_end = std::min(end, std::max(wirelen, caplen));
   s.payload = p + std::min(start, caplen);
   s.payload_captured = caplen > start ? std::min(caplen, frame_end) - start : 0;
   s.payload_missing = frame_end > start ? frame_end - start - s.payload_captured : 0;
   return Parse::Tcp;
+}
+
+// A record's stamp in UNIX ns (nanosecond precision was requested, so tv_usec holds ns).
+// pcapng stamps are 64-bit counts in the interface's resolution: a corrupt (or far-future) one
+// can be beyond what int64 nanoseconds hold (past the year 2262), and saturates.
+std::int64_t unix_ns(const timeval& ts) noexcept {
+  constexpr std::int64_t kNs = 1'000'000'000;
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  const auto sec = static_cast<std::int64_t>(ts.tv_sec);
+  const auto frac = static_cast<std::int64_t>(ts.tv_usec);
+  if (sec > (kMax - std::max<std::int64_t>(frac, 0)) / kNs) return kMax;
+  if (sec < (kMin - std::min<std::int64_t>(frac, 0)) / kNs) return kMin;
+  return sec * kNs + frac;
 }
 
 }  // namespace
@@ -276,8 +294,7 @@ bool PcapReader::next(Chunk& out) {
       m.new_connection = m.stats.connections > 0;
       ++m.stats.connections;
     }
-    m.stamp_ns = static_cast<std::int64_t>(hdr->ts.tv_sec) * 1'000'000'000 +
-                 static_cast<std::int64_t>(hdr->ts.tv_usec);  // nanosecond precision requested
+    m.stamp_ns = unix_ns(hdr->ts);
     if (s.flags & kSyn) m.stream->syn(s.seq);
     m.stream->segment(s.seq, std::span<const std::uint8_t>(s.payload, s.payload_captured), s.payload_missing);
     if (s.flags & (kFin | kRst)) {

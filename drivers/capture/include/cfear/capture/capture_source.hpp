@@ -8,7 +8,7 @@
 // restart flags the next scan `restart`. 16-bit FFT data is reduced to its top 8 bits, as in
 // cfeard. The sensor geometry comes from the capture's configuration
 // message (the bin size from its ConfigurationData protobuf when present, as in cfeard); a capture that starts after it (a pcap begun mid-stream) uses `fallback_sensor`
-// with the bin count taken from the first FFT packet, and says so in notes().
+// with the bin count taken from the first FFT packet that has bins, and says so in notes().
 #include <cstdint>
 #include <deque>
 #include <filesystem>
