@@ -228,6 +228,20 @@ TEST_CASE("CaptureSource refuses files that are not radar captures") {
   CHECK_THROWS_WITH(CaptureSource(noise), Catch::Contains("no radar data"));
 }
 
+TEST_CASE("a configuration announcing more azimuths than the reader sizes for is refused, naming the count") {
+  SynthRadar huge;
+  huge.azimuths = 5000;  // above the default CaptureOptions::max_azimuths of 4096
+  const auto msgs = huge.messages(1);
+  const auto native = temp_file("huge.cfcap");
+  write_native(native, SynthRadar::concat(msgs), 4096);
+  CHECK_THROWS_WITH(CaptureSource(native), Catch::Contains("announces 5000 azimuths") &&
+                                               Catch::Contains("max_azimuths"));
+  CaptureOptions roomy;
+  roomy.max_azimuths = 5000;
+  CaptureSource src(native, roomy);
+  CHECK(src.sensor().azimuths == 5000);
+}
+
 TEST_CASE("a bigger configuration mid-capture resizes the scans; oversized packets are dropped as cfeard does") {
   const SynthRadar small;
   SynthRadar big;

@@ -74,6 +74,10 @@ void CaptureSource::collect(std::size_t finished) {
 }
 
 void CaptureSource::apply_configuration(const datasets::SensorInfo& sensor) {
+  if (sensor.azimuths > options_.max_azimuths)
+    throw SourceError(path_ + ": a configuration message announces " + std::to_string(sensor.azimuths) +
+                      " azimuths per rotation, more than the " + std::to_string(options_.max_azimuths) +
+                      " this reader sizes its buffers for (CaptureOptions::max_azimuths)");
   const bool changed = configured_ && (sensor.azimuths != sensor_.azimuths || sensor.bins != sensor_.bins ||
                                        sensor.encoder_size != sensor_.encoder_size ||
                                        sensor.range_resolution_m != sensor_.range_resolution_m);

@@ -42,6 +42,10 @@ struct CaptureOptions {
   std::uint16_t radar_port = 6317;  // pcap: TCP port of the radar
   double max_missing_share = 0.05;  // a scan missing more azimuths is dropped (cfeard's assembly.max_missing_share)
   std::size_t max_bins = 8192;      // decoder bin capacity
+  // A configuration announcing more azimuths per rotation is refused (SourceError): the
+  // rotation buffers are sized from it (a real Navtech radar has 400; cfeard's own limit is
+  // its capacity.max_azimuths).
+  std::uint32_t max_azimuths = 4096;
   datasets::SensorInfo fallback_sensor{};  // when the capture has no configuration message
 };
 
