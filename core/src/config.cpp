@@ -291,18 +291,23 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.motion.refine_moves_points = true;
     // Ours, chosen on the accuracy suite's tuning half (docs/accuracy.md): CFEAR-3's front
     // end (r = 3 m, intensity-weighted surfaces, 4 keyframes) with k = 20 (half the cost of
-    // k = 40, inside the CPU budget); the hybrid cost: point-to-distribution for blob-like
-    // surfaces (posts, trees), point-to-line for line-like ones, whose along-line term would
-    // only follow the sensor-attached wall pattern and make a featureless corridor look like
-    // standing still; a redescending (Cauchy) loss, which discounts moving vehicles instead of
-    // letting them pull linearly; a 3 m association radius, so the first pass still finds
-    // partners at the onset of a 40 deg/s turn; and the motion prior, with the lock at 2 for
-    // directions the scene does not constrain.
-    c.registration.cost = Cost::Hybrid;
+    // k = 40); a point-to-distribution cost, (0.01 I + Sigma)^-1 per target: a wall piece is
+    // measured across and barely along itself, a post in both directions, with no threshold
+    // deciding which is which; a redescending (Cauchy) loss at 0.32 (in the P2D residual's
+    // units), which discounts moving vehicles; a 3 m association radius, so the first pass
+    // still finds partners at the onset of a 40 deg/s turn; and the constant-velocity prior at
+    // 10 with the lock at 20, which hold what little along-track information a featureless
+    // corridor's walls give at the prediction instead of letting the sensor-attached wall
+    // pattern pull it toward standing still. (The same estimator as P2D with Sigma inflated
+    // tenfold at regularisation 0.1, Cauchy 0.1, prior 1 and lock 2: the cost scaled by 10.)
+    c.registration.cost = Cost::P2D;
+    c.registration.p2d_regularization = 0.01;
     c.registration.loss = Loss::Cauchy;
+    c.registration.loss_scale = 0.316;
     c.registration.association_radius_m = 3.0;
-    c.registration.prior_weight = 1.0;
-    c.registration.lock_information = 2.0;
+    c.registration.prior_weight = 10.0;
+    c.registration.lock_information = 20.0;
+    c.registration.degenerate_eigenvalue = 10.0;
     c.keyframes.window = 4;
     c.surface.resolution_m = 3.0;
     c.filter.k = 20;

@@ -58,18 +58,20 @@ TEST_CASE("presets equal the published configurations", "[config]") {
   CHECK_FALSE(validate(Config{}));
 }
 
-TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the hybrid cost, Cauchy, 3 m radius, the prior and lock, and the speed work's shortcuts; the default", "[config]") {
+TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the P2D cost, Cauchy, 3 m radius, the prior and lock, and the speed work's shortcuts; the default", "[config]") {
   const auto ours = preset("cfeard");
   const auto c3 = preset("cfear-3");
   REQUIRE(ours);
   REQUIRE(c3);
   CHECK(preset_names().front() == "cfeard");
-  CHECK(ours->registration.cost == Cost::Hybrid);
+  CHECK(ours->registration.cost == Cost::P2D);
+  CHECK(ours->registration.p2d_regularization == 0.01);
   CHECK(ours->registration.loss == Loss::Cauchy);
-  CHECK(ours->registration.loss_scale == 0.1);
+  CHECK(ours->registration.loss_scale == 0.316);
+  CHECK(ours->registration.degenerate_eigenvalue == 10.0);
   CHECK(ours->registration.association_radius_m == 3.0);
-  CHECK(ours->registration.prior_weight == 1.0);
-  CHECK(ours->registration.lock_information == 2.0);
+  CHECK(ours->registration.prior_weight == 10.0);
+  CHECK(ours->registration.lock_information == 20.0);
   CHECK(ours->filter.k == 20);
   CHECK(ours->registration.function_tolerance == 1.0e-6);  // the speed work's two shortcuts
   CHECK(ours->motion.refine_moves_points);
@@ -79,6 +81,9 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the hybrid cost
   Config same = *ours;
   same.registration.cost = c3->registration.cost;
   same.registration.loss = c3->registration.loss;
+  same.registration.loss_scale = c3->registration.loss_scale;
+  same.registration.p2d_regularization = c3->registration.p2d_regularization;
+  same.registration.degenerate_eigenvalue = c3->registration.degenerate_eigenvalue;
   same.registration.association_radius_m = c3->registration.association_radius_m;
   same.registration.prior_weight = c3->registration.prior_weight;
   same.registration.lock_information = c3->registration.lock_information;

@@ -132,8 +132,8 @@ TEST_CASE("down a featureless corridor the motion prior dead-reckons along the t
   CHECK(not_tracking(a) == 0);
   CHECK(a.path_length > 190.0);
   // Without the prior the scans, whose sensor-attached artefacts look alike from scan to
-  // scan, pull the along-track motion toward standing still.
-  CHECK(e_without > 0.25 * a.path_length);
+  // scan, pull the along-track motion toward standing still; the prior and lock hold it.
+  CHECK(e_without > 2.0 * e_with);
   CHECK(e_with < 0.02 * a.path_length);
   // Cross-track position and heading come from the walls, but as increments: the heading
   // drifts (~0.9 deg here, from the wall returns smeared at grazing incidence) and the

@@ -72,6 +72,7 @@ TEST_CASE("registration recovers a known motion with each cost", "[registration]
       RegistrationParams rp;
       rp.cost = cost;
       rp.solver = solver;
+      rp.loss_scale = 0.1;  // in metres, as the published presets use it (the default's is in P2D units)
       Setup s;
       const auto out = register_once(s, target, source, SE2{}, rp);  // guess: no motion
       REQUIRE(out.converged);
@@ -173,8 +174,10 @@ TEST_CASE("in a corridor the prior holds the unconstrained direction at the pred
   Setup s;
   s.keyframes.add(SE2{}, target);
   {
-    // P2D is not degenerate here, wrongly: its along-wall term pulls the sensor-fixed cell
-    // means onto each other, i.e. toward a whole number of cells — the reason for Hybrid.
+    // P2D is not degenerate here: the source is the target moved by exactly one cell (3 m),
+    // so its along-wall term finds the sensor-fixed cell means one cell on, an alias no
+    // information measure can tell from motion. (The drive down a featureless corridor in
+    // test_odometry shows what the default's prior and lock make of a real corridor.)
     RegistrationParams p2d;
     p2d.cost = Cost::P2D;
     s.reg.set_target(s.keyframes, p2d);
@@ -187,6 +190,8 @@ TEST_CASE("in a corridor the prior holds the unconstrained direction at the pred
   INFO("cost " << static_cast<int>(cost));
   RegistrationParams rp;
   rp.cost = cost;
+  rp.prior_weight = 1.0;  // in these costs' units (a P2L residual is in metres)
+  rp.lock_information = 2.0;
   s.reg.set_target(s.keyframes, rp);
   const auto with = s.reg.align(source, guess, rp, &prediction);
   CHECK(with.locked_directions == 1);

@@ -60,9 +60,9 @@ struct SurfaceParams {
 };
 
 struct RegistrationParams {
-  Cost cost = Cost::Hybrid;
+  Cost cost = Cost::P2D;
   Loss loss = Loss::Cauchy;
-  double loss_scale = 0.1;                 // Huber delta / Cauchy c
+  double loss_scale = 0.316;               // Huber delta / Cauchy c
   double association_radius_m = 3.0;       // doubled on the first outer pass
   double normal_agreement_deg = 30.0;      // max angle between associated normals
   Weighting weighting = Weighting::Similarity;
@@ -74,22 +74,22 @@ struct RegistrationParams {
   std::uint32_t min_outer_passes = 3;
   std::uint32_t max_outer_passes = 8;
   double min_relative_improvement = 1.0e-5;
-  double p2d_regularization = 0.1;         // P2D: target covariance (reg*I + R S R^T)
+  double p2d_regularization = 0.01;        // P2D: target covariance (reg*I + R S R^T)
   double line_condition = 10.0;            // Hybrid: lambda_max / lambda_min above which a target is a line
   std::uint32_t min_correspondences = 10;  // fewer: registration failed, prediction only
-  double degenerate_eigenvalue = 1.0;      // smaller min eigenvalue of J^T W J: Status::Degraded
+  double degenerate_eigenvalue = 10.0;     // smaller min eigenvalue of J^T W J: Status::Degraded
   // Weight of the constant-velocity prediction in the registration cost: a pose 1 m (or, at
   // the 10 m lever arm, 0.1 rad) from the prediction costs as much as this many unit-weight
   // correspondences 1 m off their lines. Well-constrained directions are fixed by hundreds of
   // correspondences and barely feel it; a direction the scene does not constrain (a corridor's
   // along-track axis) stays at the prediction instead of drifting. 0: off.
-  double prior_weight = 1.0;
+  double prior_weight = 10.0;
   // A direction of (x, y, 10 m * yaw) along which the data's information is below this (in
   // unit-weight correspondences fully aligned with it) is not a measurement at all: its
   // motion is held at the prediction, so sensor-attached artefacts cannot pull the velocity
   // toward zero along a featureless corridor. Applies once a velocity is known (as the prior
   // does), whatever prior_weight is. 0: off.
-  double lock_information = 2.0;
+  double lock_information = 20.0;
 };
 
 struct KeyframeParams {
@@ -108,8 +108,8 @@ struct Config {
   KeyframeParams keyframes;
 };
 
-// Named configurations: "cfeard" (ours, the default: CFEAR-3's front end with k = 20, hybrid
-// P2D/P2L cost, Cauchy loss, 3 m association radius, motion prior and lock) and
+// Named configurations: "cfeard" (ours, the default: CFEAR-3's front end with k = 20, a
+// point-to-distribution cost, Cauchy loss, 3 m association radius, motion prior and lock) and
 // the published "cfear-1", "cfear-2", "cfear-3" (Huber loss, no prior, as in the papers);
 // sensors: "cts350x" (Oxford, 0.0438 m, 3768 bins), "cir204" (MulRan/Boreas, z_min 70).
 // nullopt for an unknown name. A default-constructed Config equals preset("cfeard") apart
