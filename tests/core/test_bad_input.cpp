@@ -35,6 +35,22 @@ struct Fixture {
 
 }  // namespace
 
+TEST_CASE("the scan's reference time of extreme stamps does not overflow", "[bad-input]") {
+  constexpr std::int64_t lo = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t hi = std::numeric_limits<std::int64_t>::max();
+  std::int64_t stamps[2] = {lo, hi};
+  PolarScanView v;
+  v.azimuth_count = 2;
+  v.stamp_ns = stamps;
+  CHECK(reference_time_ns(v) == -1);  // the midpoint, rounded toward the first stamp
+  stamps[0] = hi;
+  stamps[1] = lo;
+  CHECK(reference_time_ns(v) == 0);
+  stamps[0] = 1'000;
+  stamps[1] = 2'001;
+  CHECK(reference_time_ns(v) == 1'500);
+}
+
 TEST_CASE("structurally bad scans are rejected with a reason", "[bad-input]") {
   Fixture f;
   for (int i = 0; i < 4; ++i) f.good();

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
+#include <numeric>
 
 namespace cfear {
 
@@ -41,9 +42,9 @@ constexpr double encoder_to_radians(std::uint32_t ticks, std::uint32_t encoder_s
 // Reference (mid-sweep) time of a scan view; 0 for an empty view.
 constexpr std::int64_t reference_time_ns(const PolarScanView& scan) noexcept {
   if (scan.azimuth_count == 0 || scan.stamp_ns == nullptr) return 0;
-  const std::int64_t first = scan.stamp_ns[0];
-  const std::int64_t last = scan.stamp_ns[scan.azimuth_count - 1];
-  return first + (last - first) / 2;
+  // first + (last - first) / 2, without overflow for stamps of opposite sign far apart (a
+  // corrupt capture's can be anything; validation comes later).
+  return std::midpoint(scan.stamp_ns[0], scan.stamp_ns[scan.azimuth_count - 1]);
 }
 
 }  // namespace cfear
