@@ -35,47 +35,45 @@ if(CFEAR_FUZZ)
   add_test(NAME fuzz_seeds COMMAND fuzz_seeds ${_corpus}/seeds)
   set_tests_properties(fuzz_seeds PROPERTIES LABELS fuzz FIXTURES_SETUP cfear_fuzz_seeds)
 
-  foreach(target navtech_stream can_consumer configuration_data health)
-    set(exe fuzz_${target})
-    add_executable(${exe} ${target}_fuzz.cpp)
-    target_link_libraries(${exe} PRIVATE cfear_firmware_if_fuzzcov)
+  # cfear_fuzz_target(<name> LIB <coverage library> SEEDS <seed dir> [ARGS <libFuzzer args>...]):
+  # the executable fuzz_<name> from <name>_fuzz.cpp and its ctest entry. New inputs go to a
+  # scratch corpus; the seeds, tests/fuzz/{corpus,regressions}/<name> (when present) are
+  # read-only input, with dict/<name>.dict. -timeout flags hangs, -rss_limit_mb runaway memory,
+  # -error_exitcode makes any finding fail the test.
+  function(cfear_fuzz_target name)
+    cmake_parse_arguments(F "" "LIB;SEEDS" "ARGS" ${ARGN})
+    set(exe fuzz_${name})
+    add_executable(${exe} ${name}_fuzz.cpp)
+    target_link_libraries(${exe} PRIVATE ${F_LIB})
     target_compile_options(${exe} PRIVATE -fsanitize=fuzzer)
     target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
     cfear_warnings(${exe})
     add_dependencies(tests-fuzz ${exe})
-    if(target STREQUAL "navtech_stream")
-      set(_seed_dir ${_corpus}/seeds/navtech)
-    elseif(target STREQUAL "can_consumer")
-      set(_seed_dir ${_corpus}/seeds/can)
-    else()
-      set(_seed_dir ${_corpus}/seeds/${target})
-    endif()
-    # The campaign's minimized corpus (scripts/fuzz-campaign --update-corpus) and the inputs of
-    # past findings (regressions) are read-only input too, when present, with the dictionary.
-    set(_extra "")
+    file(MAKE_DIRECTORY ${_corpus}/${name})  # libFuzzer needs the scratch corpus to exist
+    set(extra "")
     foreach(dir corpus regressions)
-      if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${target})
-        list(APPEND _extra ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${target})
+      if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${name})
+        list(APPEND extra ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${name})
       endif()
     endforeach()
-    set(_dict "")
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dict/${target}.dict)
-      set(_dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/dict/${target}.dict)
+    set(dict "")
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dict/${name}.dict)
+      set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/dict/${name}.dict)
     endif()
-    # New inputs go to a scratch corpus; the seeds are read-only input. -timeout flags hangs,
-    # -rss_limit_mb runaway memory, -error_exitcode makes any finding fail the test.
     add_test(NAME ${exe}
       COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
-              $<TARGET_FILE:${exe}> -max_total_time=${CFEAR_FUZZ_SECONDS} -timeout=10
+              $<TARGET_FILE:${exe}> -max_total_time=${CFEAR_FUZZ_SECONDS} -timeout=10 ${F_ARGS}
               -rss_limit_mb=1024 -error_exitcode=1 -timeout_exitcode=1 -print_final_stats=1
-              -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${exe}- ${_dict}
-              ${_corpus}/${target} ${_seed_dir} ${_extra})
-    set_tests_properties(${exe} PROPERTIES LABELS fuzz TIMEOUT 180
-                         FIXTURES_REQUIRED cfear_fuzz_seeds)
-  endforeach()
-  # libFuzzer needs the scratch corpus directories to exist.
-  file(MAKE_DIRECTORY ${_corpus}/navtech_stream ${_corpus}/can_consumer ${_corpus}/configuration_data
-       ${_corpus}/health)
+              -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${exe}- ${dict}
+              ${_corpus}/${name} ${F_SEEDS} ${extra})
+    set_tests_properties(${exe} PROPERTIES LABELS fuzz TIMEOUT 180 FIXTURES_REQUIRED cfear_fuzz_seeds)
+  endfunction()
+
+  set(_seeds ${_corpus}/seeds)
+  cfear_fuzz_target(navtech_stream LIB cfear_firmware_if_fuzzcov SEEDS ${_seeds}/navtech)
+  cfear_fuzz_target(can_consumer LIB cfear_firmware_if_fuzzcov SEEDS ${_seeds}/can)
+  cfear_fuzz_target(configuration_data LIB cfear_firmware_if_fuzzcov SEEDS ${_seeds}/configuration_data)
+  cfear_fuzz_target(health LIB cfear_firmware_if_fuzzcov SEEDS ${_seeds}/health)
 
   # The TOML configuration loader (daemon/src/config.cpp over toml++), recompiled with coverage.
   # Seeds: the shipped config/cfeard.toml and the repository corpus (scripts/fuzz-campaign).
@@ -86,29 +84,10 @@ if(CFEAR_FUZZ)
     target_link_libraries(cfear_daemon_config_fuzzcov PUBLIC cfear::core cfear_firmware_if_fuzzcov PRIVATE PkgConfig::TOMLPP_FUZZ)
     target_compile_options(cfear_daemon_config_fuzzcov PRIVATE -fsanitize=fuzzer-no-link)
     cfear_warnings(cfear_daemon_config_fuzzcov)
-    add_executable(fuzz_config config_fuzz.cpp)
-    target_link_libraries(fuzz_config PRIVATE cfear_daemon_config_fuzzcov)
-    target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer)
-    target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
-    cfear_warnings(fuzz_config)
-    add_dependencies(tests-fuzz fuzz_config)
-    file(MAKE_DIRECTORY ${_corpus}/config ${_corpus}/seeds/config)
-    file(COPY ${PROJECT_SOURCE_DIR}/config/cfeard.toml DESTINATION ${_corpus}/seeds/config)
-    set(_extra "")
-    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/corpus/config)
-      list(APPEND _extra ${CMAKE_CURRENT_SOURCE_DIR}/corpus/config)
-    endif()
-    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/regressions/config)
-      list(APPEND _extra ${CMAKE_CURRENT_SOURCE_DIR}/regressions/config)
-    endif()
+    file(MAKE_DIRECTORY ${_seeds}/config)
+    file(COPY ${PROJECT_SOURCE_DIR}/config/cfeard.toml DESTINATION ${_seeds}/config)
     # toml++ parses recursively: -max_len bounds the nesting a short run can build.
-    add_test(NAME fuzz_config
-      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
-              $<TARGET_FILE:fuzz_config> -max_total_time=${CFEAR_FUZZ_SECONDS} -timeout=10 -max_len=4096
-              -rss_limit_mb=1024 -error_exitcode=1 -timeout_exitcode=1 -print_final_stats=1
-              -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/fuzz_config- -dict=${CMAKE_CURRENT_SOURCE_DIR}/dict/config.dict
-              ${_corpus}/config ${_corpus}/seeds/config ${_extra})
-    set_tests_properties(fuzz_config PROPERTIES LABELS fuzz TIMEOUT 180)
+    cfear_fuzz_target(config LIB cfear_daemon_config_fuzzcov SEEDS ${_seeds}/config ARGS -max_len=4096)
   endif()
 
   # The capture readers (drivers/capture: native, pcap/pcapng over libpcap, .colraw, and
@@ -130,25 +109,6 @@ if(CFEAR_FUZZ)
                           PRIVATE PkgConfig::PCAP_FUZZ)
     target_compile_options(cfear_capture_fuzzcov PRIVATE -fsanitize=fuzzer-no-link)
     cfear_warnings(cfear_capture_fuzzcov)
-    add_executable(fuzz_capture capture_fuzz.cpp)
-    target_link_libraries(fuzz_capture PRIVATE cfear_capture_fuzzcov)
-    target_compile_options(fuzz_capture PRIVATE -fsanitize=fuzzer)
-    target_link_options(fuzz_capture PRIVATE -fsanitize=fuzzer)
-    cfear_warnings(fuzz_capture)
-    add_dependencies(tests-fuzz fuzz_capture)
-    file(MAKE_DIRECTORY ${_corpus}/capture)
-    set(_extra "")
-    foreach(dir corpus regressions)
-      if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/capture)
-        list(APPEND _extra ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/capture)
-      endif()
-    endforeach()
-    add_test(NAME fuzz_capture
-      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
-              $<TARGET_FILE:fuzz_capture> -max_total_time=${CFEAR_FUZZ_SECONDS} -timeout=10
-              -rss_limit_mb=1024 -error_exitcode=1 -timeout_exitcode=1 -print_final_stats=1
-              -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/fuzz_capture- -dict=${CMAKE_CURRENT_SOURCE_DIR}/dict/capture.dict
-              ${_corpus}/capture ${_corpus}/seeds/capture ${_extra})
-    set_tests_properties(fuzz_capture PROPERTIES LABELS fuzz TIMEOUT 180 FIXTURES_REQUIRED cfear_fuzz_seeds)
+    cfear_fuzz_target(capture LIB cfear_capture_fuzzcov SEEDS ${_seeds}/capture)
   endif()
 endif()
