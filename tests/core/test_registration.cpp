@@ -57,15 +57,25 @@ RegistrationOutcome register_once(Setup& s, const std::vector<SurfacePoint>& tar
   return s.reg.align(source, guess, params);
 }
 
+// Walls and poles seen from the origin (the target) and the same surface points moved by a
+// known motion (the source): what the solver must recover exactly.
+struct KnownMotion {
+  SE2 truth{1.3, -0.4, 3.0 * kDeg};
+  std::vector<SurfacePoint> target;
+  std::vector<SurfacePoint> source;
+};
+KnownMotion known_motion() {
+  KnownMotion k;
+  k.target = surface_points_of(test::in_frame(test::walls_and_poles(), SE2{}), SurfaceParams{});
+  k.source = moved(k.target, k.truth);
+  return k;
+}
+
 }  // namespace
 
 TEST_CASE("registration recovers a known motion with each cost", "[registration]") {
-  const auto world = test::walls_and_poles();
-  SurfaceParams sp;
-  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
+  const auto [truth, target, source] = known_motion();
   REQUIRE(target.size() > 50);
-  const SE2 truth{1.3, -0.4, 3.0 * kDeg};
-  const auto source = moved(target, truth);
   for (const Cost cost : {Cost::P2L, Cost::P2P, Cost::P2D, Cost::Hybrid}) {
     for (const Solver solver : {Solver::LevenbergMarquardt, Solver::GaussNewton}) {
       INFO("cost " << static_cast<int>(cost) << " solver " << static_cast<int>(solver));
@@ -88,18 +98,15 @@ TEST_CASE("registration recovers a known motion with each cost", "[registration]
 }
 
 TEST_CASE("the function tolerance ends the inner iterations: a loose one stops sooner, a tight one is no less accurate", "[registration]") {
-  const auto world = test::walls_and_poles();
-  SurfaceParams sp;
-  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
-  const SE2 truth{1.3, -0.4, 3.0 * kDeg};
-  const auto source = moved(target, truth);
+  const KnownMotion k = known_motion();  // named, not unpacked: the lambda below uses it
   auto run = [&](double tolerance) {
     RegistrationParams rp;
     rp.cost = Cost::P2P;
     rp.function_tolerance = tolerance;
     Setup s;
-    return register_once(s, target, source, SE2{}, rp);
+    return register_once(s, k.target, k.source, SE2{}, rp);
   };
+  const SE2& truth = k.truth;
   const auto loose = run(0.5);
   const auto tight = run(1.0e-12);
   REQUIRE(loose.converged);
@@ -221,11 +228,7 @@ TEST_CASE("in a corridor the prior holds the unconstrained direction at the pred
 }
 
 TEST_CASE("the prior barely moves a well-constrained registration", "[registration]") {
-  const auto world = test::walls_and_poles();
-  SurfaceParams sp;
-  const auto target = surface_points_of(test::in_frame(world, SE2{}), sp);
-  const SE2 truth{1.3, -0.4, 3.0 * kDeg};
-  const auto source = moved(target, truth);
+  const auto [truth, target, source] = known_motion();
   const SE2 prediction{1.6, -0.2, 2.0 * kDeg};  // a poor prediction: 0.36 m and 1 deg off
   RegistrationParams rp;
   Setup s;
