@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
-#include <numeric>
 
 #include "cfear/navtech/configuration_data.hpp"
+#include "cfear/scan.hpp"
 #include "cfear/navtech/stream_decoder.hpp"
 
 namespace cfear::capture {
@@ -237,9 +237,7 @@ void CaptureSource::take(const assembly::AssembledScan& scan, datasets::OwnedSca
   out.azimuth_rad.assign(v.azimuth_rad, v.azimuth_rad + rows);
   out.stamp_ns.assign(v.stamp_ns, v.stamp_ns + rows);
   out.valid.assign(rows, 1);  // compacted: every row was received
-  // first + (last - first) / 2 without overflow: stamps taken from a corrupt capture's records
-  // can be anything.
-  out.scan_stamp_ns = rows > 0 ? std::midpoint(v.stamp_ns[0], v.stamp_ns[rows - 1]) : 0;
+  out.scan_stamp_ns = cfear::reference_time_ns(v);  // mid-sweep, as the estimator takes it
   out.range_resolution_m = v.range_resolution_m;
   out.range_offset_m = v.range_offset_m;
   out.restart = scan.reset;
