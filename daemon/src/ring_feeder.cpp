@@ -6,6 +6,7 @@
 #include <cstring>
 #include <string>
 
+#include "cfear/assembly/sweep_counter.hpp"
 #include "cfear/navtech/configuration_data.hpp"
 #include "cfear/navtech/encode.hpp"
 #include "cfear/navtech/health.hpp"
@@ -139,7 +140,7 @@ bool RingFeeder::on_fft(const nt::FftData& fft, std::int64_t recv_ns, std::int64
     s_.rx_event(Event::make(EventKind::FftOverCapacity, static_cast<std::int64_t>(bins), geometry_.bins));
     return false;
   }
-  track_rotation(fft.azimuth);
+  track_rotation(fft.azimuth, fft.sweep_counter);
   seen_any_ = true;
   fft_message_bytes_ = nt::fft_message_size(bins, fft.depth);
   if (!flush_marker()) return drop_azimuth();
@@ -172,16 +173,20 @@ bool RingFeeder::on_fft(const nt::FftData& fft, std::int64_t recv_ns, std::int64
 }
 
 // A rotation of which not one azimuth reached the ring never becomes a scan in the
-// assembler; it is counted here (as an overflow drop) when it ends: at its last index or
-// when the index wraps.
-void RingFeeder::track_rotation(std::uint16_t ticks) {
+// assembler; it is counted here (as an overflow drop) when it ends: at its last index, when
+// the index wraps, or at a radar restart (the sweep counter read as the assembler reads it;
+// the radar counts the parts of a rotation split by a restart as two).
+void RingFeeder::track_rotation(std::uint16_t ticks, std::uint16_t sweep) {
   const std::uint32_t n = geometry_.azimuths;
   const auto index = static_cast<std::uint32_t>(
       ((static_cast<std::uint64_t>(ticks % geometry_.encoder_size) * n + geometry_.encoder_size / 2) /
        geometry_.encoder_size) % n);
-  if (seen_in_rotation_ > 0 && index + n / 2 < last_index_) end_rotation();
+  const bool restart =
+      seen_any_ && assembly::sweep_step(last_sweep_, sweep, 2 * n).kind == assembly::SweepStep::Kind::Restart;
+  if (seen_in_rotation_ > 0 && (restart || index + n / 2 < last_index_)) end_rotation();
   ++seen_in_rotation_;
   last_index_ = index;
+  last_sweep_ = sweep;
   if (index == n - 1) end_rotation_after_ = true;
 }
 

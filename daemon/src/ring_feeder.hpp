@@ -59,7 +59,7 @@ class RingFeeder {
   void on_health(std::span<const std::uint8_t> payload, std::int64_t recv_ns);
   void report_protobuf(const navtech::Configuration& c, const navtech::ConfigurationReading& reading);
   bool on_fft(const navtech::FftData& fft, std::int64_t recv_ns, std::int64_t recv_wall_ns);
-  void track_rotation(std::uint16_t ticks);
+  void track_rotation(std::uint16_t ticks, std::uint16_t sweep);
   void end_rotation();
   bool drop_azimuth();
 
@@ -70,6 +70,7 @@ class RingFeeder {
   assembly::Geometry geometry_;
   std::uint32_t dropped_pending_ = 0;
   std::uint32_t seen_in_rotation_ = 0, pushed_in_rotation_ = 0, last_index_ = 0;
+  std::uint16_t last_sweep_ = 0;  // of the last FFT packet seen (pushed or dropped)
   bool end_rotation_after_ = false;
   bool seen_any_ = false;  // an FFT packet since the configuration
   std::size_t fft_message_bytes_ = 0;

@@ -96,6 +96,49 @@ TEST_CASE("back-pressure: a stalled odometry thread costs whole scans, oldest fi
   CHECK(c.connects.load() == 1);
 }
 
+TEST_CASE("back-pressure: a rotation split by a radar restart while the ring is full counts as two lost parts") {
+  // Found by scripts/soak: the radar counts the parts of a rotation before and after a sweep
+  // counter restart as two scans (the assembler ends the partial scan at a restart); when
+  // both parts were lost to a full ring, rx counted them as one lost rotation.
+  const SyntheticWorld w;
+  constexpr std::uint32_t kBurst = 8, kScans = 10, kSplit = 6;
+  std::atomic<bool> sent_burst{false}, resumed{false};
+  std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
+  FakeRadar radar([&](RadarSession& r) {
+    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
+    for (std::uint32_t k = 0; k < kBurst && !r.stopping(); ++k) {
+      if (k != kSplit) {
+        r.send_scan(w.scan(k));
+        continue;
+      }
+      r.send_scan(w.scan(k), 0, w.azimuths / 2);
+      r.sweep = static_cast<std::uint16_t>(r.sweep + 30000);  // restarted: far from the old counter
+      r.send_scan(w.scan(k), w.azimuths / 2);
+    }
+    sent_burst = true;
+    r.wait_alive([&] { return resumed.load(); }, 30000);
+    for (std::uint32_t k = kBurst; k < kScans; ++k) {
+      r.send_scan(w.scan(k));
+      r.wait_alive([&] { return daemon.load()->counters().scans_seen() >= k + 2; }, 30000);
+    }
+    r.linger();
+  });
+  RunningDaemon d(parse_config(test_config_text(radar.port(), "")));
+  d->hooks().stall_odometry = true;  // the rx ring (3 rotations) fills before scan kSplit
+  daemon.store(&*d);
+  REQUIRE(wait_for([&] { return sent_burst.load(); }, 30000));
+  REQUIRE(wait_for([&] { return d.counters().azimuths_received.load() >= kBurst * w.azimuths; }, 10000));
+  d->hooks().stall_odometry = false;
+  resumed = true;
+  REQUIRE(wait_for([&] { return d.counters().scans_seen() >= kScans + 1; }, 60000));
+  d.stop();
+  const auto& c = d.counters();
+  CHECK(c.scans_seen() == kScans + 1);  // kSplit's two parts are two scans, as the radar counts
+  CHECK(c.rotations_lost_rx.load() >= 5);  // 3, 4, both parts of 6, 7 never fitted into the ring
+  CHECK(c.processed.load() >= 2);
+  CHECK(c.connects.load() == 1);
+}
+
 TEST_CASE("GPIO: heartbeat toggles per processed scan, fault asserted until odometry is valid") {
   const SyntheticWorld w;
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};

@@ -243,3 +243,27 @@ TEST_CASE("a rotation boundary lost to a full ring is found by the sweep counter
   REQUIRE(g.out.size() == 1);
   CHECK(g.out[0].received == kAz - 5);
 }
+
+TEST_CASE("more than a rotation lost to a full ring ends the rotation, whatever the 16-bit counter says") {
+  // Found by scripts/soak under overload: 40000 azimuths (100 rotations) dropped in rx put the
+  // counter 40001 on, which the 16-bit comparison reads as a step back: the next rotation's
+  // azimuths were taken for late packets of rotation 0 and merged into its scan.
+  Feeder f;
+  f.rotation(0, 0, 300);
+  constexpr std::uint32_t kLost = 40000;
+  f.sweep = static_cast<std::uint16_t>(f.sweep + kLost);
+  f.azimuth(350, 100, kLost);
+  REQUIRE(f.out.size() == 1);  // rotation 0 ended at the first azimuth after the loss
+  CHECK(f.out[0].received == 300);
+  f.rotation(100, 351, kAz);
+  REQUIRE(f.out.size() == 2);
+  CHECK(f.out[1].received == kAz - 350);
+  CHECK(f.out[1].fate == ScanFate::Overflow);
+  CHECK(f.assembler.stats().sweep_resets == 0);
+  CHECK(f.assembler.stats().late == 0);
+  // The packet after the loss is the counter's new reference: the next rotation is normal.
+  f.rotation(101);
+  REQUIRE(f.out.size() == 3);
+  CHECK(f.out[2].fate == ScanFate::Ready);
+  CHECK_FALSE(f.out[2].reset);
+}

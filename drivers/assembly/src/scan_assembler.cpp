@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "cfear/assembly/sweep_counter.hpp"
+
 namespace cfear::assembly {
 
 ScanAssembler::ScanAssembler(std::uint32_t max_azimuths, std::uint32_t max_bins, double max_missing_share)
@@ -140,25 +142,29 @@ std::size_t ScanAssembler::add(const AzimuthPacket& p) {
   // small step back is a late packet; anything else is a radar restart.
   bool stepped_back = false;  // an older packet than the newest seen: may belong to a finished scan
   std::uint32_t advanced = 0;  // packets the radar sent since the last one we took (sweep counter)
-  if (have_sweep_) {
-    const auto delta = static_cast<std::uint16_t>(p.sweep_counter - last_sweep_);
+  if (have_sweep_ && p.dropped_before > n) {
+    // More than a rotation was lost to a full ring: the rotation in progress has ended, and
+    // after 32768 or more the 16-bit counter cannot tell lost packets from late ones or a
+    // restart. Take this packet as the new reference, as after a reconnect.
+    last_sweep_ = p.sweep_counter;
+    advanced = p.dropped_before + 1;
+  } else if (have_sweep_) {
     // Azimuths the producer dropped (full ring) still advanced the radar's counter.
-    const std::uint32_t window = std::min<std::uint32_t>(2 * n + p.dropped_before, 32767);
-    if (delta == 0) {
-      ++stats_.duplicates;
-      return emitted;
-    }
-    if (delta <= window) {
-      last_sweep_ = p.sweep_counter;
-      advanced = delta;
-    } else if (delta < 65536U - window) {
-      ++stats_.sweep_resets;
-      if (open_) finish_scan(emitted, true);
-      pending_reset_ = true;
-      expect_start_ = false;
-      last_sweep_ = p.sweep_counter;
-    } else {
-      stepped_back = true;
+    const SweepStep step = sweep_step(last_sweep_, p.sweep_counter, 2 * n + p.dropped_before);
+    switch (step.kind) {
+      case SweepStep::Kind::Repeat: ++stats_.duplicates; return emitted;
+      case SweepStep::Kind::Forward:
+        last_sweep_ = p.sweep_counter;
+        advanced = step.advanced;
+        break;
+      case SweepStep::Kind::Restart:
+        ++stats_.sweep_resets;
+        if (open_) finish_scan(emitted, true);
+        pending_reset_ = true;
+        expect_start_ = false;
+        last_sweep_ = p.sweep_counter;
+        break;
+      case SweepStep::Kind::Back: stepped_back = true; break;
     }
   } else {
     have_sweep_ = true;

@@ -10,6 +10,8 @@
 //  - a sweep-counter jump that is neither a small gap nor a small step back means the radar
 //    restarted: the partial scan is dropped and the next scan is flagged `reset` (counters
 //    are compared within one connection; set_geometry() starts a new connection);
+//  - more than a rotation's worth of azimuths lost to a full ring (`dropped_before`) ends the
+//    rotation in progress, and the next packet is the counter's new reference;
 //  - a geometry change or disconnect ends the partial scan;
 //  - a finished scan missing more than max_missing_share of its azimuths is dropped
 //    (incomplete, or overflow when the producer lost azimuths, `dropped_before`).
