@@ -267,3 +267,29 @@ TEST_CASE("more than a rotation lost to a full ring ends the rotation, whatever 
   CHECK(f.out[2].fate == ScanFate::Ready);
   CHECK_FALSE(f.out[2].reset);
 }
+
+TEST_CASE("a rotation that lost its end to a full ring is not merged with the next one's start") {
+  // Found by scripts/soak (run 3) under overload: rotation 0 kept azimuths 0..150, the ring
+  // dropped 151..399, and rotation 1 arrived whole from index 0. The angle went back by less
+  // than half a turn and the sweep counter said exactly the rotation's remainder went by, so
+  // rotation 1 was placed into rotation 0's scan (151 duplicates, one scan unaccounted).
+  Feeder f;
+  f.rotation(0, 0, 151);
+  f.sweep = static_cast<std::uint16_t>(f.sweep + (kAz - 151));
+  f.azimuth(0, 1, kAz - 151);
+  REQUIRE(f.out.size() == 1);
+  CHECK(f.out[0].received == 151);
+  f.rotation(1, 1, kAz);
+  REQUIRE(f.out.size() == 2);
+  CHECK(f.out[1].received == kAz);
+  CHECK(f.out[1].fate == ScanFate::Ready);
+  CHECK(f.assembler.stats().duplicates == 0);
+  // Encoder rounding (in order, an index up to two back) does not split a rotation.
+  Feeder g;
+  g.rotation(0, 0, 200);
+  g.azimuth(197, 0);
+  g.rotation(0, 200, kAz);
+  REQUIRE(g.out.size() == 1);
+  CHECK(g.out[0].received == kAz);
+  CHECK(g.assembler.stats().duplicates == 1);  // 197 again
+}

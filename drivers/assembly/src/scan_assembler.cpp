@@ -178,13 +178,18 @@ std::size_t ScanAssembler::add(const AzimuthPacket& p) {
 
   if (open_) {
     const Buffer& b = buffers_[current_];
-    // Wrapped through 0/360 deg: the next rotation started. Seen by the angle going back, or,
-    // when the rest of this rotation and the start of the next were lost (a full receive ring),
-    // by the sweep counter: more packets went by than this rotation had left (one packet per
-    // azimuth, as Navtech radars send; two to spare for encoder rounding).
-    if (b.received > 0 && (index + half < b.max_index || b.max_index + advanced >= n + 2)) {
+    // Wrapped through 0/360 deg: the next rotation started. Seen by the angle going back by
+    // more than half a turn; or, when the rest of this rotation and the start of the next were
+    // lost (a full receive ring), by the sweep counter: a newer packet at a smaller angle (in
+    // order, the angle only grows within a rotation; two indices to spare for encoder
+    // rounding), or more packets went by than this rotation had left (one packet per azimuth,
+    // as Navtech radars send).
+    const bool wrapped = index + half < b.max_index;
+    const bool newer_behind = advanced > 0 && index + 2 < b.max_index;
+    const bool past_end = b.max_index + advanced >= n + 2;
+    if (b.received > 0 && (wrapped || newer_behind || past_end)) {
       // The losses before this packet straddle the boundary: the new rotation lost some too.
-      if (index + half >= b.max_index) pending_overflow_ += p.dropped_before;
+      if (!wrapped) pending_overflow_ += p.dropped_before;
       finish_scan(emitted, false);
     } else if (stepped_back && b.received > 0 && index > b.max_index + half) {
       ++stats_.late;  // belongs to the previous rotation
