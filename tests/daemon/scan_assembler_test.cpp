@@ -284,6 +284,18 @@ TEST_CASE("a rotation that lost its end to a full ring is not merged with the ne
   CHECK(f.out[1].received == kAz);
   CHECK(f.out[1].fate == ScanFate::Ready);
   CHECK(f.assembler.stats().duplicates == 0);
+  // The smallest such rotation: two azimuths kept, and the next rotation from index 0 (soak
+  // run 4: the old "more packets than the rotation had left, two to spare" test missed it).
+  Feeder h;
+  h.rotation(0, 0, 2);
+  h.sweep = static_cast<std::uint16_t>(h.sweep + (kAz - 2));
+  h.azimuth(0, 1, kAz - 2);
+  REQUIRE(h.out.size() == 1);
+  CHECK(h.out[0].received == 2);
+  h.rotation(1, 1, kAz);
+  REQUIRE(h.out.size() == 2);
+  CHECK(h.out[1].received == kAz);
+  CHECK(h.assembler.stats().duplicates == 0);
   // Encoder rounding (in order, an index up to two back) does not split a rotation.
   Feeder g;
   g.rotation(0, 0, 200);

@@ -180,14 +180,14 @@ std::size_t ScanAssembler::add(const AzimuthPacket& p) {
     const Buffer& b = buffers_[current_];
     // Wrapped through 0/360 deg: the next rotation started. Seen by the angle going back by
     // more than half a turn; or, when the rest of this rotation and the start of the next were
-    // lost (a full receive ring), by the sweep counter: a newer packet at a smaller angle (in
-    // order, the angle only grows within a rotation; two indices to spare for encoder
-    // rounding), or more packets went by than this rotation had left (one packet per azimuth,
-    // as Navtech radars send).
+    // lost (a full receive ring), by the sweep counter, one packet per azimuth as Navtech radars
+    // send: in this rotation the packet would sit `advanced` indices after the newest one, in
+    // the next one a whole rotation earlier; whichever its index is nearer says which (encoder
+    // rounding moves it by an index or two, not by half a rotation).
     const bool wrapped = index + half < b.max_index;
-    const bool newer_behind = advanced > 0 && index + 2 < b.max_index;
-    const bool past_end = b.max_index + advanced >= n + 2;
-    if (b.received > 0 && (wrapped || newer_behind || past_end)) {
+    const bool next_by_counter =
+        advanced > 0 && static_cast<std::int64_t>(b.max_index) + advanced - static_cast<std::int64_t>(index) > half;
+    if (b.received > 0 && (wrapped || next_by_counter)) {
       // The losses before this packet straddle the boundary: the new rotation lost some too.
       if (!wrapped) pending_overflow_ += p.dropped_before;
       finish_scan(emitted, false);
