@@ -3,7 +3,9 @@
 // estimator reads one finished scan, the next rotation fills the other buffer.
 //
 // Rules (the azimuth's index in the rotation comes from its encoder ticks):
-//  - a rotation ends when its last index arrives, or when the index wraps (0/360 deg);
+//  - a rotation ends when its last index arrives, or when the index wraps (0/360 deg): the
+//    angle goes back by more than half a turn, or the sweep counter places the packet nearer
+//    its position in the next rotation than in this one (a boundary lost to a full ring);
 //  - duplicates (index already filled, or the same sweep counter again) are discarded;
 //  - out-of-order packets are placed at their index;
 //  - packets that belong to an already finished rotation (late) are discarded;
