@@ -36,6 +36,11 @@ struct Feeder {
     s.bins = bins.data();
     collect(assembler.add(s));
   }
+  // `lost` packets the rx ring dropped (the radar's counter moved on), then azimuth `index`.
+  void after_loss(std::uint32_t lost, std::uint32_t index, std::uint32_t rot) {
+    sweep = static_cast<std::uint16_t>(sweep + lost);
+    azimuth(index, rot, lost);
+  }
   void rotation(std::uint32_t rot, std::uint32_t from = 0, std::uint32_t to = kAz) {
     for (std::uint32_t i = from; i < to; ++i) azimuth(i, rot);
   }
@@ -227,8 +232,7 @@ TEST_CASE("a rotation boundary lost to a full ring is found by the sweep counter
   // last one (300): by angle alone they were placed into rotation 0's scan.
   Feeder f;
   f.rotation(0, 0, 301);
-  f.sweep = static_cast<std::uint16_t>(f.sweep + (kAz - 301) + 350);  // 449 packets lost
-  f.azimuth(350, 1, 449);
+  f.after_loss((kAz - 301) + 350, 350, 1);  // 449 packets lost
   REQUIRE(f.out.size() == 1);  // rotation 0 ended when rotation 1's first azimuth arrived
   CHECK(f.out[0].received == 301);
   f.rotation(1, 351, kAz);
@@ -251,8 +255,7 @@ TEST_CASE("more than a rotation lost to a full ring ends the rotation, whatever 
   Feeder f;
   f.rotation(0, 0, 300);
   constexpr std::uint32_t kLost = 40000;
-  f.sweep = static_cast<std::uint16_t>(f.sweep + kLost);
-  f.azimuth(350, 100, kLost);
+  f.after_loss(kLost, 350, 100);
   REQUIRE(f.out.size() == 1);  // rotation 0 ended at the first azimuth after the loss
   CHECK(f.out[0].received == 300);
   f.rotation(100, 351, kAz);
@@ -275,8 +278,7 @@ TEST_CASE("a rotation that lost its end to a full ring is not merged with the ne
   // rotation 1 was placed into rotation 0's scan (151 duplicates, one scan unaccounted).
   Feeder f;
   f.rotation(0, 0, 151);
-  f.sweep = static_cast<std::uint16_t>(f.sweep + (kAz - 151));
-  f.azimuth(0, 1, kAz - 151);
+  f.after_loss(kAz - 151, 0, 1);
   REQUIRE(f.out.size() == 1);
   CHECK(f.out[0].received == 151);
   f.rotation(1, 1, kAz);
@@ -288,8 +290,7 @@ TEST_CASE("a rotation that lost its end to a full ring is not merged with the ne
   // run 4: the old "more packets than the rotation had left, two to spare" test missed it).
   Feeder h;
   h.rotation(0, 0, 2);
-  h.sweep = static_cast<std::uint16_t>(h.sweep + (kAz - 2));
-  h.azimuth(0, 1, kAz - 2);
+  h.after_loss(kAz - 2, 0, 1);
   REQUIRE(h.out.size() == 1);
   CHECK(h.out[0].received == 2);
   h.rotation(1, 1, kAz);
