@@ -26,6 +26,7 @@ namespace nt = cfear::navtech;
 constexpr int kPollSliceMs = 50;  // bounds stop latency and heartbeat spacing
 constexpr int kWakeSlackMs = 2;   // how far past its expected arrival a batch may be waited for
 constexpr std::uint32_t kAssembleEarlyAzimuths = 32;
+constexpr int kCloseReadMs = 250;  // how long a given-up connection is read until the radar closes
 
 class RxWorker final : public Worker {
  public:
@@ -98,6 +99,7 @@ class RxWorker final : public Worker {
         if (now - last_bytes > static_cast<std::int64_t>(cfg_.silence_timeout_ms) * 1'000'000) {
           bump(s_.counters.silences);
           s_.rx_event(Event::make(EventKind::Silence, cfg_.silence_timeout_ms));
+          read_until_radar_closes();
           break;
         }
         continue;
@@ -121,6 +123,23 @@ class RxWorker final : public Worker {
     bump(s_.counters.garbage_bytes, decoder_.stats().bytes_skipped - skipped0);
     bump(s_.counters.resyncs, decoder_.stats().resyncs - resyncs0);
     return streamed;
+  }
+
+  // We give up on a connection that is still open. A radar that resumes just then (or whose
+  // packets were in flight) has begun a scan we would discard unread with the socket, and a
+  // scan the radar sent must be counted. So half-close, and take what it sent before it saw
+  // that until it closes its side (at most kCloseReadMs: a radar may not close at all).
+  void read_until_radar_closes() {
+    client_.shutdown_write();
+    client_.set_wake_threshold(1);
+    const std::int64_t until = mono_ns() + std::int64_t{kCloseReadMs} * 1'000'000;
+    while (!stopping() && mono_ns() < until) {
+      s_.rx_beat.beat();
+      const nt::TcpClient::Io io = client_.receive(decoder_, kPollSliceMs);
+      if (io == nt::TcpClient::Io::Timeout) continue;
+      if (io != nt::TcpClient::Io::Data) return;
+      feeder_.drain(decoder_, mono_ns(), wall_ns());
+    }
   }
 
   // Sets the wake-up threshold for the next receive (see the top of the file) and returns its

@@ -81,4 +81,18 @@ TEST_CASE("scans_delivered: per connection, one per scan begun, one more after a
     CHECK(first.count(MessageType::FftData) + again.count(MessageType::FftData) == 300);
     CHECK(server.stop().scans_delivered == 2 + 2);  // scans 1-2 on the first, 2-3 on the second
   }
+  SECTION("a client that closed while the radar was not scheduled is not counted for the next scan") {
+    serve::FakeRadarOptions o = test::fast_options();
+    o.faults.starve_at = 100;  // the last packet of scan 1
+    o.faults.starve_ms = 400;
+    ServerThread server(o, SynthRadar{}, 3);
+    ColossusClient client(server.port());
+    client.send_command(MessageType::StartFftData);
+    client.receive([](const std::vector<ReceivedMessage>&) { return false; }, 0.2);  // within the starvation
+    REQUIRE(client.count(MessageType::FftData) == 100);
+    client.close();  // its end of stream waits, unread, until the radar runs again
+    const auto stats = server.stop();
+    CHECK(stats.faults_injected == 1);
+    CHECK(stats.scans_delivered == 1);
+  }
 }

@@ -270,6 +270,36 @@ TEST_CASE("radar silence: the daemon reconnects and reports the radar lost meanw
   std::remove(log.c_str());
 }
 
+TEST_CASE("radar silence: what the radar sends as the daemon gives up is still read and counted") {
+  // The radar resumes just as the daemon's silence timeout fires: the daemon has decided to
+  // reconnect, but the scan the radar begins is one it sent and must be counted.
+  const SyntheticWorld w;
+  const std::string log = temp_path("silence_resume.log");
+  std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
+  std::atomic<bool> saw_close{false};
+  FakeRadar radar([&](RadarSession& r) {
+    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
+    wait_for([&] { return daemon.load() != nullptr; }, 5000);
+    auto* dm = daemon.load();
+    if (r.index() == 0) {
+      stream(r, w, 0, 2, [&] { return dm->counters().scans_seen(); }, 0);
+      saw_close = r.wait_client_close(10000);  // silent until the daemon gives up
+      r.send_scan(w.scan(2), 0, 60);           // then the start of the next scan, and close
+      return;
+    }
+    r.linger();
+  });
+  RunningDaemon d(parse_config(test_config_text(radar.port(), log)));
+  daemon.store(&*d);
+  REQUIRE(wait_for([&] { return d.counters().connects.load() >= 2; }, 30000));
+  d.stop();
+  CHECK(saw_close.load());
+  CHECK(d.counters().silences.load() == 1);
+  CHECK(d.counters().processed.load() == 2);
+  CHECK(d.counters().scans_seen() == 3);  // the begun scan: dropped as incomplete, with its reason
+  std::remove(log.c_str());
+}
+
 TEST_CASE("a sweep-counter reset (radar restart) drops the partial scan and resets the estimator") {
   const SyntheticWorld w;
   const std::string log = temp_path("sweep.log");

@@ -44,6 +44,10 @@ void TcpClient::close() noexcept {
   wake_threshold_ = 1;  // a new socket starts at the kernel default
 }
 
+void TcpClient::shutdown_write() noexcept {
+  if (fd_ >= 0) ::shutdown(fd_, SHUT_WR);
+}
+
 bool TcpClient::set_wake_threshold(std::size_t bytes) noexcept {
   bytes = std::clamp<std::size_t>(bytes, 1, 1U << 30);
   if (fd_ < 0 || bytes == wake_threshold_) return fd_ >= 0;

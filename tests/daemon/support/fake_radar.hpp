@@ -135,6 +135,18 @@ class RadarSession {
     }
     return done();
   }
+  // Sends nothing and waits until the client closes its side (end of stream); false on
+  // timeout.
+  bool wait_client_close(int timeout_ms) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    std::uint8_t buf[256];
+    while (std::chrono::steady_clock::now() < until && !stopping()) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      if (::recv(fd_, buf, sizeof buf, 0) <= 0) return true;
+    }
+    return false;
+  }
   // Keeps the connection alive until the test stops the server.
   void linger() { wait_alive([] { return false; }, 1 << 30); }
 

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "cfear/navtech/encode.hpp"
@@ -328,6 +329,11 @@ struct FakeRadar::Impl {
     stats.last_stamp_ns = stamp;
     for (auto& c : clients) {
       if (c->streaming && !c->dead && c->last_scan != scan_id) {
+        // The scan counts as delivered only to a client still there as its first packet goes
+        // out. One that closed while this process was not scheduled has its end of stream
+        // waiting unread; read it now rather than count a scan written into a closed socket.
+        read_commands(*c);
+        if (!c->streaming || c->dead) continue;
         c->last_scan = scan_id;
         ++stats.scans_delivered;
       }
@@ -362,6 +368,11 @@ struct FakeRadar::Impl {
         close_client(*c, "connection dropped (fault injection)");
       }
       reap();
+      ++stats.faults_injected;
+    }
+    if (f.starve_at == k) {
+      log("fault: not scheduled for " + std::to_string(f.starve_ms) + " ms after packet " + std::to_string(k));
+      std::this_thread::sleep_for(std::chrono::milliseconds(f.starve_ms));
       ++stats.faults_injected;
     }
     if (f.stall_at == k) {

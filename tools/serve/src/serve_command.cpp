@@ -122,6 +122,9 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--truncate-at", f.truncate_at, "Fault: cut packet N short");
   cmd->add_option("--stall-at", f.stall_at, "Fault: after packet N send nothing for --stall-ms");
   cmd->add_option("--stall-ms", f.stall_ms, "Stall length, ms")->capture_default_str();
+  cmd->add_option("--starve-at", f.starve_at,
+                  "Fault: after packet N neither send nor read for --starve-ms (a process not scheduled)");
+  cmd->add_option("--starve-ms", f.starve_ms, "Starvation length, ms")->capture_default_str();
   cmd->add_option("--reset-sweep-at", f.reset_sweep_at, "Fault: restart the sweep counter at packet N");
   cmd->add_option("--duplicate-every", f.duplicate_every, "Fault: send every Nth packet twice");
   cmd->add_option("--reorder-every", f.reorder_every, "Fault: swap every Nth packet with the next");

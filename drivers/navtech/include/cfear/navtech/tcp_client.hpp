@@ -24,6 +24,9 @@ class TcpClient {
   std::string connect(const std::string& host, std::uint16_t port, std::uint32_t timeout_ms,
                       const std::function<bool()>& keep_going = {});
   void close() noexcept;
+  // Half-close: tells the radar we are done (it reads end of stream) while what it sent
+  // before it noticed can still be received, up to its own close.
+  void shutdown_write() noexcept;
   bool is_open() const noexcept { return fd_ >= 0; }
 
   enum class Io : std::uint8_t { Data, Timeout, Closed, Error };

@@ -24,6 +24,8 @@ struct Faults {
   std::uint64_t truncate_at = 0;      // packet N is cut short (its header still says full length)
   std::uint64_t stall_at = 0;         // after packet N, send nothing (not even keep-alives) …
   std::uint32_t stall_ms = 2000;      // … for this long (once)
+  std::uint64_t starve_at = 0;        // after packet N, the process is not scheduled (a loaded
+  std::uint32_t starve_ms = 1500;     // machine): it neither sends nor reads for this long (once)
   std::uint64_t reset_sweep_at = 0;   // the sweep counter restarts at 0 at packet N (radar restart)
   std::uint64_t duplicate_every = 0;  // every Nth packet is sent twice
   std::uint64_t reorder_every = 0;    // every Nth packet is sent after the one following it
