@@ -72,6 +72,15 @@ bool stream(RadarSession& r, const SyntheticWorld& w, std::uint32_t from, std::u
   return true;
 }
 
+// Starts a radar session the usual way (configuration, then the daemon's start command) and
+// waits for the test to publish the daemon; nullptr if any of it did not happen.
+cfear::daemon::Daemon* start_session(RadarSession& r, const SyntheticWorld& w,
+                                     const std::atomic<cfear::daemon::Daemon*>& daemon) {
+  if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return nullptr;
+  wait_for([&] { return daemon.load() != nullptr; }, 5000);
+  return daemon.load();
+}
+
 }  // namespace
 
 TEST_CASE("end to end: the candump output decodes to the offline estimator's poses") {
@@ -82,8 +91,7 @@ TEST_CASE("end to end: the candump output decodes to the offline estimator's pos
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   FakeRadar radar([&](RadarSession& r) {
     // No Catch assertions on this thread (Catch is not thread-safe): failures show as missing scans.
-    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
-    wait_for([&] { return daemon.load() != nullptr; }, 5000);
+    if (start_session(r, w, daemon) == nullptr) return;
     stream(r, w, 0, kScans, [&] { return daemon.load()->counters().scans_seen(); }, 0);
     r.linger();
   });
@@ -156,8 +164,7 @@ TEST_CASE("guards that drop scans: over budget and invalid input are counted, no
   const std::string log = temp_path("guards.log");
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   FakeRadar radar([&](RadarSession& r) {
-    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
-    wait_for([&] { return daemon.load() != nullptr; }, 5000);
+    if (start_session(r, w, daemon) == nullptr) return;
     auto seen = [&] { return daemon.load()->counters().scans_seen(); };
     stream(r, w, 0, 3, seen, 0);
     SyntheticScan bad = w.scan(3);
@@ -204,8 +211,7 @@ TEST_CASE("garbage bytes between messages and a truncated message are skipped") 
   const SyntheticWorld w;
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   FakeRadar radar([&](RadarSession& r) {
-    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
-    wait_for([&] { return daemon.load() != nullptr; }, 5000);
+    if (start_session(r, w, daemon) == nullptr) return;
     for (std::uint32_t k = 0; k < 3; ++k) {
       const SyntheticScan s = w.scan(k);
       for (std::uint32_t i = 0; i < s.azimuths; ++i) {
@@ -242,9 +248,8 @@ TEST_CASE("radar silence: the daemon reconnects and reports the radar lost meanw
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   std::atomic<bool> saw_lost{false};
   FakeRadar radar([&](RadarSession& r) {
-    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
-    wait_for([&] { return daemon.load() != nullptr; }, 5000);
-    auto* dm = daemon.load();
+    auto* dm = start_session(r, w, daemon);
+    if (dm == nullptr) return;
     if (r.index() == 0) {
       stream(r, w, 0, 2, [&] { return dm->counters().scans_seen(); }, 0);
       // Silent but connected: the daemon must give up on this connection by itself.
@@ -278,9 +283,8 @@ TEST_CASE("radar silence: what the radar sends as the daemon gives up is still r
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   std::atomic<bool> saw_close{false};
   FakeRadar radar([&](RadarSession& r) {
-    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
-    wait_for([&] { return daemon.load() != nullptr; }, 5000);
-    auto* dm = daemon.load();
+    auto* dm = start_session(r, w, daemon);
+    if (dm == nullptr) return;
     if (r.index() == 0) {
       stream(r, w, 0, 2, [&] { return dm->counters().scans_seen(); }, 0);
       saw_close = r.wait_client_close(10000);  // silent until the daemon gives up
@@ -305,9 +309,8 @@ TEST_CASE("a sweep-counter reset (radar restart) drops the partial scan and rese
   const std::string log = temp_path("sweep.log");
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   FakeRadar radar([&](RadarSession& r) {
-    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
-    wait_for([&] { return daemon.load() != nullptr; }, 5000);
-    auto* dm = daemon.load();
+    auto* dm = start_session(r, w, daemon);
+    if (dm == nullptr) return;
     auto seen = [&] { return dm->counters().scans_seen(); };
     stream(r, w, 0, 3, seen, 0);
     r.send_scan(w.scan(3), 0, 200);
@@ -399,8 +402,7 @@ TEST_CASE("a full CAN queue drops frames and counts them, never stalls the pipel
   const std::string log = temp_path("fullq.log");
   std::atomic<cfear::daemon::Daemon*> daemon{nullptr};
   FakeRadar radar([&](RadarSession& r) {
-    if (!r.send_configuration(FakeRadar::configuration(w)) || !r.wait_start()) return;
-    wait_for([&] { return daemon.load() != nullptr; }, 5000);
+    if (start_session(r, w, daemon) == nullptr) return;
     stream(r, w, 0, 3, [&] { return daemon.load()->counters().scans_seen(); }, 0);
     r.linger();
   });

@@ -276,27 +276,21 @@ TEST_CASE("a rotation that lost its end to a full ring is not merged with the ne
   // dropped 151..399, and rotation 1 arrived whole from index 0. The angle went back by less
   // than half a turn and the sweep counter said exactly the rotation's remainder went by, so
   // rotation 1 was placed into rotation 0's scan (151 duplicates, one scan unaccounted).
-  Feeder f;
-  f.rotation(0, 0, 151);
-  f.after_loss(kAz - 151, 0, 1);
-  REQUIRE(f.out.size() == 1);
-  CHECK(f.out[0].received == 151);
-  f.rotation(1, 1, kAz);
-  REQUIRE(f.out.size() == 2);
-  CHECK(f.out[1].received == kAz);
-  CHECK(f.out[1].fate == ScanFate::Ready);
-  CHECK(f.assembler.stats().duplicates == 0);
-  // The smallest such rotation: two azimuths kept, and the next rotation from index 0 (soak
+  // Also the smallest such rotation: two azimuths kept, and the next rotation from index 0 (soak
   // run 4: the old "more packets than the rotation had left, two to spare" test missed it).
-  Feeder h;
-  h.rotation(0, 0, 2);
-  h.after_loss(kAz - 2, 0, 1);
-  REQUIRE(h.out.size() == 1);
-  CHECK(h.out[0].received == 2);
-  h.rotation(1, 1, kAz);
-  REQUIRE(h.out.size() == 2);
-  CHECK(h.out[1].received == kAz);
-  CHECK(h.assembler.stats().duplicates == 0);
+  for (const std::uint32_t kept : {151U, 2U}) {
+    INFO("rotation 0 kept " << kept << " azimuths");
+    Feeder f;
+    f.rotation(0, 0, kept);
+    f.after_loss(kAz - kept, 0, 1);
+    REQUIRE(f.out.size() == 1);
+    CHECK(f.out[0].received == kept);
+    f.rotation(1, 1, kAz);
+    REQUIRE(f.out.size() == 2);
+    CHECK(f.out[1].received == kAz);
+    CHECK(f.out[1].fate == ScanFate::Ready);
+    CHECK(f.assembler.stats().duplicates == 0);
+  }
   // Encoder rounding (in order, an index up to two back) does not split a rotation.
   Feeder g;
   g.rotation(0, 0, 200);
