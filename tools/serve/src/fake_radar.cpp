@@ -388,10 +388,8 @@ struct FakeRadar::Impl {
     if (stalled) {
       if (now < stall_until) return stall_until;
       stalled = false;
-      rebase(now);  // resume at the normal pace, no burst
-      // Poll the clients before sending again: one may have given up on the silent radar, and a
-      // packet sent into its closed socket would count as delivered (scans_delivered).
-      return now;
+      rebase(now);  // resume at the normal pace, no burst; a client that gave up on the silent
+                    // radar is noticed before a scan counts for it (emit)
     }
     if (source_done) return never;
     if (streaming_clients() == 0) {
