@@ -73,6 +73,10 @@ struct Odometry::Impl {
   SE2 pose;                    // of the last processed scan
   Velocity2 velocity;          // body frame, constant-velocity model
   bool velocity_known = false;
+  // The velocity is a prior (and the lock holds it) only once a registration measured it in
+  // every direction: one from a registration the data left loose is a guess (the next
+  // registration starts from it, unconstrained), not something to hold.
+  bool velocity_trusted = false;
   bool have_previous = false;
   std::int64_t previous_stamp = 0;
   std::uint32_t first_count = 0;
@@ -146,6 +150,7 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
     // After a long gap the old velocity says little: predict no motion and search instead.
     velocity = {};
     velocity_known = false;
+    velocity_trusted = false;
   }
   const double half_sweep = 0.5e-9 * static_cast<double>(scan.stamp_ns[scan.azimuth_count - 1] - scan.stamp_ns[0]);
 
@@ -190,9 +195,9 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
     for (std::uint32_t pass = 0;; ++pass) {
       registration.set_target(keyframes, rp);
       // The prediction is a prior only once a velocity was measured; before that it is a guess.
-      if (velocity_known) {
+      if (velocity_trusted) {
         out = registration.align({surface.data(), m}, guess, rp, &prediction);
-      } else if (pass == 0) {
+      } else if (pass == 0 && !velocity_known) {
         out = registration.align_from_start({surface.data(), m}, guess, rp);
       } else {
         out = registration.align({surface.data(), m}, guess, rp, nullptr);
@@ -228,6 +233,9 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
       if (dt > 0.0) {
         velocity = se2_log(previous_pose.inverse() * pose, dt);
         velocity_known = true;
+        // Trusted once the data constrained every direction as well as the lock asks; then it
+        // stays so, as a direction the data stop seeing is held at it.
+        velocity_trusted = velocity_trusted || out.min_lock_information >= rp.lock_information;
       }
       result.quality.min_information_eigenvalue = out.min_information_eigenvalue;
       result.quality.final_cost = out.cost;
@@ -268,6 +276,7 @@ void Odometry::reset() noexcept {
   impl_->keyframes.clear();
   impl_->velocity = {};
   impl_->velocity_known = false;
+  impl_->velocity_trusted = false;
   impl_->have_previous = false;
   impl_->first_provisional = false;
 }

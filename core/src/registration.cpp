@@ -183,13 +183,16 @@ double Registration::evaluate_total(const SE2& pose, const RegistrationParams& p
   return cost + add_prior(prior, pose, params, h, g);
 }
 
+Eigen::Matrix3d Registration::lever_scaled(const Eigen::Matrix3d& information) noexcept {
+  const Eigen::Vector3d s{1.0, 1.0, 1.0 / kPriorLeverArm_m};
+  return s.asDiagonal() * information * s.asDiagonal();
+}
+
 std::uint32_t Registration::lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
                                            const SE2& prior, SE2& x) noexcept {
   // Work in (x, y, L yaw), where the three axes have the same unit, so that eigenvalues of
   // the information compare across translation and rotation.
-  const Eigen::Vector3d s{1.0, 1.0, kPriorLeverArm_m};
-  const Eigen::Matrix3d scaled = s.cwiseInverse().asDiagonal() * data_information * s.cwiseInverse().asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scaled);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(lever_scaled(data_information));
   Eigen::Vector3d d{x.x - prior.x, x.y - prior.y, kPriorLeverArm_m * wrap_angle(x.yaw - prior.yaw)};
   std::uint32_t locked = 0;
   for (int i = 0; i < 3; ++i) {
@@ -279,6 +282,9 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   out.cost = evaluate(x, params, h, g);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h, Eigen::EigenvaluesOnly);
   out.min_information_eigenvalue = eig.eigenvalues()(0);  // the data's own: degeneracy
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> scaled;
+  scaled.computeDirect(lever_scaled(h), Eigen::EigenvaluesOnly);  // closed form: 3 x 3
+  out.min_lock_information = scaled.eigenvalues()(0);
   if (prior != nullptr && params.lock_information > 0.0) {
     out.locked_directions = lock_degenerate(h, params.lock_information, *prior, x);
     if (out.locked_directions > 0) {

@@ -210,6 +210,7 @@ TEST_CASE("in a corridor the prior holds the unconstrained direction at the pred
   // while the information with the prior stays invertible and says x is the uncertain axis
   // (the covariance is its inverse scaled by the residuals, which are zero here).
   CHECK(with.min_information_eigenvalue < 1e-3 * with.information(1, 1));
+  CHECK(with.min_lock_information < 1e-3 * rp.lock_information);  // the lock's units: the same verdict
   const Eigen::Matrix3d spread = with.information.inverse();
   CHECK(spread(0, 0) > 30.0 * spread(1, 1));
   // From a guess that is off in x as well, the prior still brings x to the prediction;
@@ -236,6 +237,7 @@ TEST_CASE("the prior barely moves a well-constrained registration", "[registrati
   s.reg.set_target(s.keyframes, rp);
   const auto out = s.reg.align(source, SE2{}, rp, &prediction);
   REQUIRE(out.converged);
+  CHECK(out.min_lock_information > rp.lock_information);  // a velocity from it is trusted
   CHECK(std::abs(out.pose.x - truth.x) < 0.01);
   CHECK(std::abs(out.pose.y - truth.y) < 0.01);
   CHECK(std::abs(out.pose.yaw - truth.yaw) < 0.05 * kDeg);

@@ -80,3 +80,33 @@ TEST_CASE("the simulated sensors carry the Doppler factor the estimator corrects
   }
   CHECK(cfear::sensor_doppler_s("cts350x") > 0.0);
 }
+
+TEST_CASE("a velocity the first registration left loose is not held: a sparse start from rest stays on track") {
+  // Posts only, from rest (the accuracy suite's posts-only-1102, its first 20 scans): about
+  // 15 surface points a scan. The first registration, with no velocity, leaves a mix of
+  // lateral motion and yaw loose and reads 0.27 m sideways. Held by the prior and the lock as
+  // if measured, that 1.1 m/s sideways velocity carried the estimate 2.7 m off the road within
+  // 2.5 s; started from, not held, it is undone by the next registrations.
+  SequenceSpec spec;
+  spec.world = WorldKind::Posts;
+  spec.seed = 1102;
+  spec.length_m = 100.0;
+  auto seq = std::make_shared<const Sequence>(spec);
+  const cfear::Config config = *cfear::preset("cfeard", "cts350x");
+  cfear::Odometry odometry(config);
+  SimSource source(seq);
+  cfear::datasets::OwnedScan scan;
+  const Pose first = seq->ground_truth(0).pose;
+  double worst_m = 0.0;
+  cfear::Status first_status = cfear::Status::Ok;
+  for (std::size_t k = 0; k < 20 && source.next(scan); ++k) {
+    const cfear::Result& result = odometry.process(scan.view());
+    if (k == 1) first_status = result.status;
+    const Pose gt = between(first, seq->ground_truth(k).pose);
+    worst_m = std::max(worst_m, std::hypot(result.pose.x - gt.x, result.pose.y - gt.y));
+  }
+  INFO("worst position error over the first 20 scans " << worst_m << " m");
+  // The case the guard is for: the first registration was poorly constrained.
+  CHECK(first_status == cfear::Status::Degraded);
+  CHECK(worst_m < 0.5);
+}

@@ -31,6 +31,9 @@ struct RegistrationOutcome {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  // J^T W J at the solution
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   double min_information_eigenvalue = 0.0;
+  // The same in the lock's units, (x, y, lever arm x yaw): what registration.lock_information
+  // is compared with.
+  double min_lock_information = 0.0;
   double cost = 0.0;
   std::uint32_t correspondences = 0;
   std::uint32_t iterations = 0;
@@ -98,6 +101,8 @@ class Registration {
   // Data cost plus the prior's (when `prior` is given), with its H and g.
   double evaluate_total(const SE2& pose, const RegistrationParams& params, const SE2* prior, Eigen::Matrix3d& h,
                         Eigen::Vector3d& g) const noexcept;
+  // The information in (x, y, lever arm x yaw), whose axes share one unit.
+  static Eigen::Matrix3d lever_scaled(const Eigen::Matrix3d& information) noexcept;
   // Moves `x` back to `prior` along every direction whose data information (in x, y and
   // lever-arm-scaled yaw) is below `min_information`; returns how many directions that was.
   static std::uint32_t lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
