@@ -293,10 +293,10 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.function_tolerance = 1.0e-6;
     c.motion.refine_moves_points = true;
     // Ours, chosen on the accuracy suite's tuning half (docs/accuracy.md): CFEAR-3's front
-    // end (r = 3 m, intensity-weighted surfaces) with k = 12 and 6 keyframes (registered
-    // against more history from fewer returns: more accurate than k = 20 and 4 keyframes,
-    // and cheaper; k = 40 costs twice k = 20); a point-to-distribution cost, (0.01 I + Sigma)^-1 per target: a wall piece is
-    // measured across and barely along itself, a post in both directions, with no threshold
+    // end (r = 3 m, intensity-weighted surfaces) with k = 12 and 6 keyframes (more history
+    // from fewer returns: more accurate than k = 20 with 4 keyframes, and cheaper); a
+    // point-to-distribution cost, (0.01 I + Sigma)^-1 per target: a wall piece is measured
+    // across and barely along itself, a post in both directions, with no threshold
     // deciding which is which; a redescending (Cauchy) loss at 0.32 (in the P2D residual's
     // units), which discounts moving vehicles; a 3 m association radius, so the first pass
     // still finds partners at the onset of a 40 deg/s turn; and the constant-velocity prior at

@@ -194,7 +194,8 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
     RegistrationOutcome out;
     for (std::uint32_t pass = 0;; ++pass) {
       registration.set_target(keyframes, rp);
-      // The prediction is a prior only once a velocity was measured; before that it is a guess.
+      // The prediction is a prior only once the velocity is trusted; before that it is a guess
+      // (the start search's while there is no velocity at all).
       if (velocity_trusted) {
         out = registration.align({surface.data(), m}, guess, rp, &prediction);
       } else if (pass == 0 && !velocity_known) {

@@ -122,8 +122,8 @@ struct Config {
 
 // Named configurations: "cfeard" (ours, the default: CFEAR-3's front end with k = 12 and 6
 // keyframes, a point-to-distribution cost, Cauchy loss, 3 m association radius, motion prior
-// and lock) and
-// the published "cfear-1", "cfear-2", "cfear-3" (Huber loss, no prior, as in the papers);
+// and lock) and the published "cfear-1", "cfear-2", "cfear-3" (Huber loss, no prior, as in
+// the papers);
 // sensors: "cts350x" (Oxford, 0.0438 m, 3768 bins), "cir204" (MulRan/Boreas, z_min 70).
 // nullopt for an unknown name. A default-constructed Config equals preset("cfeard") apart
 // from the sensor-specific capacities and range gate.
