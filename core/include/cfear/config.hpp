@@ -44,7 +44,7 @@ struct SensorParams {
 };
 
 struct FilterParams {
-  std::uint32_t k = 12;         // strongest returns kept per azimuth
+  std::uint32_t k = 20;         // strongest returns kept per azimuth
   double z_min = 60.0;          // minimum intensity, in the scan's bin units
   double min_range_m = 2.5;     // gate applied before choosing the k strongest
   double max_range_m = 250.0;
@@ -105,7 +105,7 @@ struct RegistrationParams {
 };
 
 struct KeyframeParams {
-  std::uint32_t window = 6;                // s: keyframes registered against jointly
+  std::uint32_t window = 4;                // s: keyframes registered against jointly
   double translation_m = 1.5;
   double rotation_deg = 5.0;
 };
@@ -120,10 +120,9 @@ struct Config {
   KeyframeParams keyframes;
 };
 
-// Named configurations: "cfeard" (ours, the default: CFEAR-3's front end with k = 12 and 6
-// keyframes, a point-to-distribution cost, Cauchy loss, 3 m association radius, motion prior
-// and lock) and the published "cfear-1", "cfear-2", "cfear-3" (Huber loss, no prior, as in
-// the papers);
+// Named configurations: "cfeard" (ours, the default: CFEAR-3's front end with k = 20, a
+// point-to-distribution cost, Cauchy loss, 3 m association radius, motion prior and lock) and
+// the published "cfear-1", "cfear-2", "cfear-3" (Huber loss, no prior, as in the papers);
 // sensors: "cts350x" (Oxford, 0.0438 m, 3768 bins), "cir204" (MulRan/Boreas, z_min 70).
 // nullopt for an unknown name. A default-constructed Config equals preset("cfeard") apart
 // from the sensor-specific capacities and range gate.
