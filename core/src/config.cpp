@@ -303,6 +303,7 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     // corridor's walls give at the prediction instead of letting the sensor-attached wall
     // pattern pull it toward standing still. (The same estimator as P2D with Sigma inflated
     // tenfold at regularisation 0.1, Cauchy 0.1, prior 1 and lock 2: the cost scaled by 10.)
+    c.sensor.doppler_s = sensor_doppler_s(sensor);  // 0 for a sensor it does not know
     c.registration.cost = Cost::P2D;
     c.registration.p2d_regularization = 0.01;
     c.registration.loss = Loss::Cauchy;
@@ -346,7 +347,6 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
   } else {
     return std::nullopt;
   }
-  if (name == "cfeard") c.sensor.doppler_s = sensor_doppler_s(sensor);
   c.capacity.max_azimuths = 400;
   c.capacity.max_points = c.capacity.max_azimuths * c.filter.k;
   return c;

@@ -188,16 +188,14 @@ Eigen::Matrix3d Registration::lever_scaled(const Eigen::Matrix3d& information) n
   return s.asDiagonal() * information * s.asDiagonal();
 }
 
-std::uint32_t Registration::lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
-                                           const SE2& prior, SE2& x) noexcept {
-  // Work in (x, y, L yaw), where the three axes have the same unit, so that eigenvalues of
-  // the information compare across translation and rotation.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(lever_scaled(data_information));
+std::uint32_t Registration::lock_degenerate(const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>& scaled,
+                                           double min_information, const SE2& prior, SE2& x) noexcept {
+  // In (x, y, L yaw), the eigenvectors' frame.
   Eigen::Vector3d d{x.x - prior.x, x.y - prior.y, kPriorLeverArm_m * wrap_angle(x.yaw - prior.yaw)};
   std::uint32_t locked = 0;
   for (int i = 0; i < 3; ++i) {
-    if (eig.eigenvalues()(i) >= min_information) continue;
-    const Eigen::Vector3d v = eig.eigenvectors().col(i);
+    if (scaled.eigenvalues()(i) >= min_information) continue;
+    const Eigen::Vector3d v = scaled.eigenvectors().col(i);
     d -= v.dot(d) * v;  // no step along a direction the data do not see
     ++locked;
   }
@@ -282,11 +280,11 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   out.cost = evaluate(x, params, h, g);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h, Eigen::EigenvaluesOnly);
   out.min_information_eigenvalue = eig.eigenvalues()(0);  // the data's own: degeneracy
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> scaled;
-  scaled.computeDirect(lever_scaled(h), Eigen::EigenvaluesOnly);  // closed form: 3 x 3
+  // One decomposition in the lock's units serves both the reported measure and the lock.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> scaled(lever_scaled(h));
   out.min_lock_information = scaled.eigenvalues()(0);
   if (prior != nullptr && params.lock_information > 0.0) {
-    out.locked_directions = lock_degenerate(h, params.lock_information, *prior, x);
+    out.locked_directions = lock_degenerate(scaled, params.lock_information, *prior, x);
     if (out.locked_directions > 0) {
       out.pose = x;
       out.cost = evaluate(x, params, h, g);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 #include "cfear/config.hpp"
 #include "cfear/keyframes.hpp"
@@ -101,12 +102,13 @@ class Registration {
   // Data cost plus the prior's (when `prior` is given), with its H and g.
   double evaluate_total(const SE2& pose, const RegistrationParams& params, const SE2* prior, Eigen::Matrix3d& h,
                         Eigen::Vector3d& g) const noexcept;
-  // The information in (x, y, lever arm x yaw), whose axes share one unit.
+  // The information in (x, y, lever arm x yaw), whose axes share one unit, so that its
+  // eigenvalues compare across translation and rotation.
   static Eigen::Matrix3d lever_scaled(const Eigen::Matrix3d& information) noexcept;
-  // Moves `x` back to `prior` along every direction whose data information (in x, y and
-  // lever-arm-scaled yaw) is below `min_information`; returns how many directions that was.
-  static std::uint32_t lock_degenerate(const Eigen::Matrix3d& data_information, double min_information,
-                                       const SE2& prior, SE2& x) noexcept;
+  // Moves `x` back to `prior` along every eigenvector of the lever-scaled data information
+  // `scaled` whose eigenvalue is below `min_information`; returns how many directions that was.
+  static std::uint32_t lock_degenerate(const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>& scaled,
+                                       double min_information, const SE2& prior, SE2& x) noexcept;
   // One least-squares solve with the current correspondences: moves `x` to the solution and
   // returns the total cost there.
   double solve(SE2& x, const RegistrationParams& params, const SE2* prior, std::uint32_t& iterations) const noexcept;
