@@ -9,9 +9,26 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "cfear/lanes.hpp"
 #include "cfear/registration_policies.hpp"
 
 namespace cfear {
+
+Registration::Terms::Terms(std::size_t capacity)
+    : px(capacity + 1), py(capacity + 1), tx(capacity + 1), ty(capacity + 1), o00(capacity + 1),
+      o01(capacity + 1), o11(capacity + 1), weight(capacity + 1) {}
+
+void Registration::Terms::set(std::size_t k, const Eigen::Vector2d& p, const Eigen::Vector2d& mu, double i00,
+                              double i01, double i11, double w) noexcept {
+  px[k] = p.x();
+  py[k] = p.y();
+  tx[k] = mu.x();
+  ty[k] = mu.y();
+  o00[k] = i00;
+  o01[k] = i01;
+  o11[k] = i11;
+  weight[k] = w;
+}
 
 Registration::Registration(std::uint32_t max_source_points, std::uint32_t window,
                            std::uint32_t max_surface_points)
@@ -79,10 +96,12 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
       const double w = correspondence_weight(params.weighting, source[s].count, t.count, source[s].planarity,
                                              t.planarity, n.dot(t.normal));
       correspondences_[correspondence_count_] = {s, best[k], w};
-      terms_[correspondence_count_] = {source[s].mean.x(), source[s].mean.y(), t.mean.x(), t.mean.y(),
-                                       t.o00, t.o01, t.o11, w};
+      terms_.set(correspondence_count_, source[s].mean, t.mean, t.o00, t.o01, t.o11, w);
       ++correspondence_count_;
     }
+  }
+  if (correspondence_count_ % kLanes != 0) {
+    terms_.set(correspondence_count_, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.0, 0.0, 0.0, 0.0);
   }
   return correspondence_count_;
 }
@@ -104,17 +123,22 @@ double Registration::evaluate(const SE2& pose, const RegistrationParams& params,
 template <typename Kernel>
 double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h,
                                 Eigen::Vector3d& g) const noexcept {
-  const double c = std::cos(pose.yaw);
-  const double s = std::sin(pose.yaw);
-  // Accumulated in scalars: the upper triangle of H, then g.
-  double h00 = 0.0, h01 = 0.0, h02 = 0.0, h11 = 0.0, h12 = 0.0, h22 = 0.0;
-  double g0 = 0.0, g1 = 0.0, g2 = 0.0;
-  double cost = 0.0;
-  for (std::uint32_t k = 0; k < correspondence_count_; ++k) {
-    const Term& t = terms_[k];
-    const TermPieces q = point_to_target(c, s, pose.x, pose.y, t.px, t.py, t.tx, t.ty, t.o00, t.o01, t.o11);
-    const double w = t.weight * kernel.weight(q.e2);
-    cost += t.weight * kernel.cost(q.e2);
+  const Lanes c = Lanes{} + std::cos(pose.yaw);
+  const Lanes s = Lanes{} + std::sin(pose.yaw);
+  const Lanes x = Lanes{} + pose.x;
+  const Lanes y = Lanes{} + pose.y;
+  // Two correspondences per step, accumulated per lane: the upper triangle of H, then g.
+  Lanes h00{}, h01{}, h02{}, h11{}, h12{}, h22{};
+  Lanes g0{}, g1{}, g2{};
+  Lanes cost{};
+  const Terms& t = terms_;
+  for (std::uint32_t k = 0; k < correspondence_count_; k += kLanes) {
+    const TermPieces<Lanes> q =
+        point_to_target(c, s, x, y, load_lanes(&t.px[k]), load_lanes(&t.py[k]), load_lanes(&t.tx[k]),
+                        load_lanes(&t.ty[k]), load_lanes(&t.o00[k]), load_lanes(&t.o01[k]), load_lanes(&t.o11[k]));
+    const Lanes weight = load_lanes(&t.weight[k]);
+    const Lanes w = weight * kernel.weight(q.e2);
+    cost += weight * kernel.cost(q.e2);
     h00 += w * q.h00;
     h01 += w * q.h01;
     h02 += w * q.h02;
@@ -125,9 +149,10 @@ double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Ma
     g1 += w * q.g1;
     g2 += w * q.g2;
   }
-  h << h00, h01, h02, h01, h11, h12, h02, h12, h22;
-  g << g0, g1, g2;
-  return cost;
+  h << lane_sum(h00), lane_sum(h01), lane_sum(h02), lane_sum(h01), lane_sum(h11), lane_sum(h12), lane_sum(h02),
+      lane_sum(h12), lane_sum(h22);
+  g << lane_sum(g0), lane_sum(g1), lane_sum(g2);
+  return lane_sum(cost);
 }
 
 double Registration::support(const SE2& pose, const RegistrationParams& params) const noexcept {
@@ -144,15 +169,19 @@ double Registration::support(const SE2& pose, const RegistrationParams& params) 
 
 template <typename Kernel>
 double Registration::support_with(const SE2& pose, const Kernel& kernel) const noexcept {
-  const double c = std::cos(pose.yaw);
-  const double s = std::sin(pose.yaw);
-  double sum = 0.0;
-  for (std::uint32_t k = 0; k < correspondence_count_; ++k) {
-    const Term& t = terms_[k];
-    const TermPieces q = point_to_target(c, s, pose.x, pose.y, t.px, t.py, t.tx, t.ty, t.o00, t.o01, t.o11);
-    sum += t.weight * kernel.weight(q.e2);
+  const Lanes c = Lanes{} + std::cos(pose.yaw);
+  const Lanes s = Lanes{} + std::sin(pose.yaw);
+  const Lanes x = Lanes{} + pose.x;
+  const Lanes y = Lanes{} + pose.y;
+  Lanes sum{};
+  const Terms& t = terms_;
+  for (std::uint32_t k = 0; k < correspondence_count_; k += kLanes) {
+    const TermPieces<Lanes> q =
+        point_to_target(c, s, x, y, load_lanes(&t.px[k]), load_lanes(&t.py[k]), load_lanes(&t.tx[k]),
+                        load_lanes(&t.ty[k]), load_lanes(&t.o00[k]), load_lanes(&t.o01[k]), load_lanes(&t.o11[k]));
+    sum += load_lanes(&t.weight[k]) * kernel.weight(q.e2);
   }
-  return sum;
+  return lane_sum(sum);
 }
 
 // The prior's lever arm: a yaw error of 0.1 rad costs as much as a 1 m translation error.

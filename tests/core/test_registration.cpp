@@ -296,7 +296,41 @@ TEST_CASE("similarity weights and robust loss policies", "[registration]") {
   }
   CHECK(worst < 1e-9);
   CHECK(log_at_least_one(1.0) == 0.0);
-  CHECK(log_at_least_one(std::exp(1.0)) == Approx(1.0).epsilon(1e-9));
+  CHECK(log_at_least_one(std::exp(1.0)) == Approx(1.0).epsilon(1e-12));
+  // The table logarithm, scalar and two-lane, against libm's from 1 to 1e300, across every
+  // table cell and both sides of each cell's edges.
+  double worst_log = 0.0;
+  double worst_lanes = 0.0;
+  for (double x = 1.0 + 1e-15; x < 1e300; x *= 1.0 + 1.0 / 311.0) {
+    const double exact = std::log(x);
+    worst_log = std::max(worst_log, std::abs(log_at_least_one(x) - exact) / exact);
+    const Lanes two = log_at_least_one(Lanes{x, 2.0 * x});
+    worst_lanes = std::max(worst_lanes, std::abs(two[0] - log_at_least_one(x)));
+    worst_lanes = std::max(worst_lanes, std::abs(two[1] - log_at_least_one(2.0 * x)));
+  }
+  CHECK(worst_log < 1e-11);
+  CHECK(worst_lanes < 1e-15);  // the same steps (an FMA may differ in the last bit)
+}
+
+TEST_CASE("the loss policies give the same on two lanes as on one", "[registration]") {
+  const HuberLoss huber(0.1);
+  const CauchyLoss cauchy(0.316);
+  const QuadraticLoss quadratic(1.0);
+  for (const double a : {0.0, 1e-9, 0.004, 0.01, 0.5, 30.0, 1e8}) {
+    const Lanes e2{a, 2.0 * a + 1e-3};
+    for (int lane = 0; lane < 2; ++lane) {
+      const double x = e2[lane];
+      INFO("e2 " << x);
+      CHECK(huber.weight(e2)[lane] == Approx(huber.weight(x)).epsilon(1e-14));
+      CHECK(huber.cost(e2)[lane] == Approx(huber.cost(x)).epsilon(1e-14));
+      CHECK(cauchy.weight(e2)[lane] == Approx(cauchy.weight(x)).epsilon(1e-14));
+      CHECK(cauchy.cost(e2)[lane] == Approx(cauchy.cost(x)).epsilon(1e-14));
+      CHECK(quadratic.weight(e2)[lane] == 1.0);
+      CHECK(quadratic.cost(e2)[lane] == 0.5 * x);
+    }
+  }
+  CHECK(huber.weight(0.04) == Approx(0.5));  // e = 0.2 = 2 delta
+  CHECK(huber.cost(0.04) == Approx(0.1 * (0.2 - 0.05)));
 }
 
 TEST_CASE("one residual serves every cost: e^2, gradient and Hessian match their definitions", "[registration]") {

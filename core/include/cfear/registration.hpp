@@ -73,12 +73,16 @@ class Registration {
   }
 
  private:
-  // One correspondence as the solver reads it: contiguous, no indirection.
-  struct Term {
-    double px, py;          // source mean, scan frame
-    double tx, ty;          // target mean, odometry frame
-    double o00, o01, o11;   // target information Omega (symmetric)
-    double weight;          // similarity weight (robust weights are applied on top)
+  // The correspondences as the solver reads them: one array per quantity, read two at a
+  // time (Lanes); an odd count is padded with a correspondence of weight 0.
+  struct Terms {
+    explicit Terms(std::size_t capacity);
+    void set(std::size_t k, const Eigen::Vector2d& p, const Eigen::Vector2d& mu, double o00, double o01, double o11,
+             double weight) noexcept;
+    std::vector<double> px, py;         // source mean, scan frame
+    std::vector<double> tx, ty;         // target mean, odometry frame
+    std::vector<double> o00, o01, o11;  // target information Omega (symmetric)
+    std::vector<double> weight;         // similarity weight (robust weights are applied on top)
   };
   // What association and the residuals need of a target, packed per keyframe point.
   struct Target {
@@ -122,7 +126,7 @@ class Registration {
   SpatialGrid grid_;
   std::vector<Target> targets_;   // per keyframe point (index as in KeyframeWindow::all_points())
   std::vector<Correspondence> correspondences_;
-  std::vector<Term> terms_;       // the same correspondences, as the solver reads them
+  Terms terms_;                   // the same correspondences, as the solver reads them
   std::uint32_t correspondence_count_ = 0;
 };
 

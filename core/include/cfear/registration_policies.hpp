@@ -7,13 +7,13 @@
 //  - losses: robust cost rho(e) and its IRLS weight rho'(e)/e, evaluated on e^2;
 //  - weights: CFEAR's similarity weight of a correspondence (or 1).
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 
 #include <Eigen/Core>
 
 #include "cfear/config.hpp"
+#include "cfear/lanes.hpp"
 #include "cfear/surface_points.hpp"
 
 namespace cfear {
@@ -50,67 +50,67 @@ inline Eigen::Matrix2d target_information(Cost cost, const SurfacePoint& t, doub
 // scan frame, target mean mu and information Omega (o00, o01, o11) in the odometry frame.
 // d = R p + t - mu, e^2 = d^T Omega d; the Gauss-Newton pieces with J = [I | dR/dyaw p]:
 // g = J^T Omega d, H = J^T Omega J (upper triangle h00 h01 h02 h11 h12 h22).
+template <typename T>
 struct TermPieces {
-  double e2;
-  double g0, g1, g2;
-  double h00, h01, h02, h11, h12, h22;
+  T e2;
+  T g0, g1, g2;
+  T h00, h01, h02, h11, h12, h22;
 };
-inline TermPieces point_to_target(double c, double s, double tx, double ty, double px, double py, double mux,
-                                  double muy, double o00, double o01, double o11) noexcept {
-  const double dx = c * px - s * py + tx - mux;
-  const double dy = s * px + c * py + ty - muy;
-  const double mx = -s * px - c * py;
-  const double my = c * px - s * py;
-  const double ux = o00 * dx + o01 * dy;  // Omega d
-  const double uy = o01 * dx + o11 * dy;
-  const double vx = o00 * mx + o01 * my;  // Omega m
-  const double vy = o01 * mx + o11 * my;
+// T: double, or Lanes for two correspondences at once.
+template <typename T>
+inline TermPieces<T> point_to_target(T c, T s, T tx, T ty, T px, T py, T mux, T muy, T o00, T o01, T o11) noexcept {
+  const T dx = c * px - s * py + tx - mux;
+  const T dy = s * px + c * py + ty - muy;
+  const T mx = -s * px - c * py;
+  const T my = c * px - s * py;
+  const T ux = o00 * dx + o01 * dy;  // Omega d
+  const T uy = o01 * dx + o11 * dy;
+  const T vx = o00 * mx + o01 * my;  // Omega m
+  const T vy = o01 * mx + o11 * my;
   return {dx * ux + dy * uy, ux, uy, mx * ux + my * uy, o00, o01, vx, o11, vy, mx * vx + my * vy};
 }
 
 // Robust losses: rho(e) with rho(e) ~ e^2 / 2 near zero, and the IRLS weight rho'(e) / e,
-// both from e^2 (no square root on the common path).
+// both from e^2 (no square root on the common path); T: double or Lanes.
 struct QuadraticLoss {
   explicit QuadraticLoss(double /*scale*/) noexcept {}
-  double weight(double /*e2*/) const noexcept { return 1.0; }
-  double cost(double e2) const noexcept { return 0.5 * e2; }
+  template <typename T>
+  T weight(T /*e2*/) const noexcept {
+    return T{} + 1.0;
+  }
+  template <typename T>
+  T cost(T e2) const noexcept {
+    return 0.5 * e2;
+  }
 };
 
 struct HuberLoss {
   explicit HuberLoss(double delta) noexcept : delta_(delta), delta2_(delta * delta) {}
-  double weight(double e2) const noexcept { return e2 <= delta2_ ? 1.0 : delta_ / std::sqrt(e2); }
-  double cost(double e2) const noexcept { return e2 <= delta2_ ? 0.5 * e2 : delta_ * (std::sqrt(e2) - 0.5 * delta_); }
+  template <typename T>
+  T weight(T e2) const noexcept {
+    return select(e2 <= delta2_, T{} + 1.0, delta_ / lane_sqrt(e2));
+  }
+  template <typename T>
+  T cost(T e2) const noexcept {
+    return select(e2 <= delta2_, 0.5 * e2, delta_ * (lane_sqrt(e2) - 0.5 * delta_));
+  }
 
  private:
   double delta_;
   double delta2_;
 };
 
-// ln(x) for finite x >= 1, inline (a libm call inside the residual loop would spill every
-// accumulator around it): x = 2^e m with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
-// s = (m - 1) / (m + 1), |s| <= 0.172, by its series to s^11: relative error < 1e-9.
-inline double log_at_least_one(double x) noexcept {
-  const auto bits = std::bit_cast<std::uint64_t>(x);
-  auto e = static_cast<std::int64_t>((bits >> 52) & 0x7FF) - 1023;
-  double m = std::bit_cast<double>((bits & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);  // [1, 2)
-  if (m > 1.4142135623730951) {
-    m *= 0.5;
-    ++e;
-  }
-  const double s = (m - 1.0) / (m + 1.0);
-  const double s2 = s * s;
-  const double series =
-      1.0 + s2 * (1.0 / 3.0 + s2 * (1.0 / 5.0 + s2 * (1.0 / 7.0 + s2 * (1.0 / 9.0 + s2 * (1.0 / 11.0)))));
-  return static_cast<double>(e) * 0.6931471805599453 + 2.0 * s * series;
-}
-
 struct CauchyLoss {
   explicit CauchyLoss(double c) noexcept : half_c2_(0.5 * c * c), inv_c2_(1.0 / (c * c)) {}
-  double weight(double e2) const noexcept { return 1.0 / (1.0 + e2 * inv_c2_); }
-  double cost(double e2) const noexcept {
-    const double u = e2 * inv_c2_;
+  template <typename T>
+  T weight(T e2) const noexcept {
+    return 1.0 / (1.0 + e2 * inv_c2_);
+  }
+  template <typename T>
+  T cost(T e2) const noexcept {
+    const T u = e2 * inv_c2_;
     // Near zero 1 + u rounds away the digits of u; there ln(1 + u) = u - u^2/2 + u^3/3 to 1e-12.
-    return half_c2_ * (u < 1e-4 ? u * (1.0 - u * (0.5 - u / 3.0)) : log_at_least_one(1.0 + u));
+    return half_c2_ * select(u < 1e-4, u * (1.0 - u * (0.5 - u * (1.0 / 3.0))), log_at_least_one(1.0 + u));
   }
 
  private:
