@@ -14,20 +14,18 @@
 
 namespace cfear {
 
-Registration::Terms::Terms(std::size_t capacity)
-    : px(capacity + 1), py(capacity + 1), tx(capacity + 1), ty(capacity + 1), o00(capacity + 1),
-      o01(capacity + 1), o11(capacity + 1), weight(capacity + 1) {}
-
-void Registration::Terms::set(std::size_t k, const Eigen::Vector2d& p, const Eigen::Vector2d& mu, double i00,
-                              double i01, double i11, double w) noexcept {
-  px[k] = p.x();
-  py[k] = p.y();
-  tx[k] = mu.x();
-  ty[k] = mu.y();
-  o00[k] = i00;
-  o01[k] = i01;
-  o11[k] = i11;
-  weight[k] = w;
+void Registration::set_term(std::uint32_t k, const Eigen::Vector2d& p, const Eigen::Vector2d& mu, double o00,
+                            double o01, double o11, double weight) noexcept {
+  TermPair& pair = terms_[k / kLanes];
+  const std::uint32_t lane = k % kLanes;
+  pair.px[lane] = p.x();
+  pair.py[lane] = p.y();
+  pair.tx[lane] = mu.x();
+  pair.ty[lane] = mu.y();
+  pair.o00[lane] = o00;
+  pair.o01[lane] = o01;
+  pair.o11[lane] = o11;
+  pair.weight[lane] = weight;
 }
 
 Registration::Registration(std::uint32_t max_source_points, std::uint32_t window,
@@ -35,7 +33,7 @@ Registration::Registration(std::uint32_t max_source_points, std::uint32_t window
     : grid_(window * max_surface_points, window * max_surface_points),
       targets_(static_cast<std::size_t>(window) * max_surface_points),
       correspondences_(static_cast<std::size_t>(max_source_points) * window),
-      terms_(static_cast<std::size_t>(max_source_points) * window) {}
+      terms_(static_cast<std::size_t>(max_source_points) * window / kLanes + 1) {}
 
 void Registration::set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept {
   const bool same = keyframes_ == &keyframes && target_version_ == keyframes.version() &&
@@ -96,12 +94,12 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
       const double w = correspondence_weight(params.weighting, source[s].count, t.count, source[s].planarity,
                                              t.planarity, n.dot(t.normal));
       correspondences_[correspondence_count_] = {s, best[k], w};
-      terms_.set(correspondence_count_, source[s].mean, t.mean, t.o00, t.o01, t.o11, w);
+      set_term(correspondence_count_, source[s].mean, t.mean, t.o00, t.o01, t.o11, w);
       ++correspondence_count_;
     }
   }
   if (correspondence_count_ % kLanes != 0) {
-    terms_.set(correspondence_count_, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.0, 0.0, 0.0, 0.0);
+    set_term(correspondence_count_, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.0, 0.0, 0.0, 0.0);
   }
   return correspondence_count_;
 }
@@ -131,12 +129,12 @@ double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Ma
   Lanes h00{}, h01{}, h02{}, h11{}, h12{}, h22{};
   Lanes g0{}, g1{}, g2{};
   Lanes cost{};
-  const Terms& t = terms_;
   for (std::uint32_t k = 0; k < correspondence_count_; k += kLanes) {
+    const TermPair& t = terms_[k / kLanes];
     const TermPieces<Lanes> q =
-        point_to_target(c, s, x, y, load_lanes(&t.px[k]), load_lanes(&t.py[k]), load_lanes(&t.tx[k]),
-                        load_lanes(&t.ty[k]), load_lanes(&t.o00[k]), load_lanes(&t.o01[k]), load_lanes(&t.o11[k]));
-    const Lanes weight = load_lanes(&t.weight[k]);
+        point_to_target(c, s, x, y, load_lanes(t.px), load_lanes(t.py), load_lanes(t.tx), load_lanes(t.ty),
+                        load_lanes(t.o00), load_lanes(t.o01), load_lanes(t.o11));
+    const Lanes weight = load_lanes(t.weight);
     const Lanes w = weight * kernel.weight(q.e2);
     cost += weight * kernel.cost(q.e2);
     h00 += w * q.h00;
@@ -174,12 +172,12 @@ double Registration::support_with(const SE2& pose, const Kernel& kernel) const n
   const Lanes x = Lanes{} + pose.x;
   const Lanes y = Lanes{} + pose.y;
   Lanes sum{};
-  const Terms& t = terms_;
   for (std::uint32_t k = 0; k < correspondence_count_; k += kLanes) {
+    const TermPair& t = terms_[k / kLanes];
     const TermPieces<Lanes> q =
-        point_to_target(c, s, x, y, load_lanes(&t.px[k]), load_lanes(&t.py[k]), load_lanes(&t.tx[k]),
-                        load_lanes(&t.ty[k]), load_lanes(&t.o00[k]), load_lanes(&t.o01[k]), load_lanes(&t.o11[k]));
-    sum += load_lanes(&t.weight[k]) * kernel.weight(q.e2);
+        point_to_target(c, s, x, y, load_lanes(t.px), load_lanes(t.py), load_lanes(t.tx), load_lanes(t.ty),
+                        load_lanes(t.o00), load_lanes(t.o01), load_lanes(t.o11));
+    sum += load_lanes(t.weight) * kernel.weight(q.e2);
   }
   return lane_sum(sum);
 }

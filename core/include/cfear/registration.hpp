@@ -12,6 +12,7 @@
 
 #include "cfear/config.hpp"
 #include "cfear/keyframes.hpp"
+#include "cfear/lanes.hpp"
 #include "cfear/se2.hpp"
 #include "cfear/spatial_grid.hpp"
 #include "cfear/surface_points.hpp"
@@ -73,17 +74,16 @@ class Registration {
   }
 
  private:
-  // The correspondences as the solver reads them: one array per quantity, read two at a
-  // time (Lanes); an odd count is padded with a correspondence of weight 0.
-  struct Terms {
-    explicit Terms(std::size_t capacity);
-    void set(std::size_t k, const Eigen::Vector2d& p, const Eigen::Vector2d& mu, double o00, double o01, double o11,
-             double weight) noexcept;
-    std::vector<double> px, py;         // source mean, scan frame
-    std::vector<double> tx, ty;         // target mean, odometry frame
-    std::vector<double> o00, o01, o11;  // target information Omega (symmetric)
-    std::vector<double> weight;         // similarity weight (robust weights are applied on top)
+  // Two correspondences as the solver reads them, each quantity in a pair of lanes (an odd
+  // count is padded with a correspondence of weight 0); contiguous, no indirection.
+  struct TermPair {
+    double px[kLanes], py[kLanes];          // source mean, scan frame
+    double tx[kLanes], ty[kLanes];          // target mean, odometry frame
+    double o00[kLanes], o01[kLanes], o11[kLanes];  // target information Omega (symmetric)
+    double weight[kLanes];                  // similarity weight (robust weights are applied on top)
   };
+  void set_term(std::uint32_t k, const Eigen::Vector2d& p, const Eigen::Vector2d& mu, double o00, double o01,
+                double o11, double weight) noexcept;
   // What association and the residuals need of a target, packed per keyframe point.
   struct Target {
     Eigen::Vector2d mean;
@@ -126,7 +126,7 @@ class Registration {
   SpatialGrid grid_;
   std::vector<Target> targets_;   // per keyframe point (index as in KeyframeWindow::all_points())
   std::vector<Correspondence> correspondences_;
-  Terms terms_;                   // the same correspondences, as the solver reads them
+  std::vector<TermPair> terms_;   // the same correspondences, as the solver reads them
   std::uint32_t correspondence_count_ = 0;
 };
 
