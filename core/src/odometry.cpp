@@ -192,16 +192,19 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
     // 4. Registration against the keyframe window; repeated with a better de-skew when the
     // registered motion says the velocity used for it was off.
     RegistrationOutcome out;
+    // A pass after the surface points were moved starts from the last solution, within
+    // centimetres; after they were extracted anew (or on the first pass) from a prediction.
+    Registration::Guess guess_kind = Registration::Guess::Prediction;
     for (std::uint32_t pass = 0;; ++pass) {
       registration.set_target(keyframes, rp);
       // The prediction is a prior only once the velocity is trusted; before that it is a guess
       // (the start search's while there is no velocity at all).
       if (velocity_trusted) {
-        out = registration.align({surface.data(), m}, guess, rp, &prediction);
+        out = registration.align({surface.data(), m}, guess, rp, &prediction, guess_kind);
       } else if (pass == 0 && !velocity_known) {
         out = registration.align_from_start({surface.data(), m}, guess, rp);
       } else {
-        out = registration.align({surface.data(), m}, guess, rp, nullptr);
+        out = registration.align({surface.data(), m}, guess, rp, nullptr, guess_kind);
       }
       if (!out.converged || !(dt > 0.0) || pass >= config.motion.refine_passes || !config.motion.compensate) break;
       const Velocity2 measured = se2_log(previous_pose.inverse() * out.pose, dt);
@@ -212,12 +215,14 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
         // A known velocity changes little from scan to scan: moving the surface points is
         // nearly as good as extracting them again, and costs nothing next to it.
         redeskew_surface(m, deskew, measured);
+        guess_kind = Registration::Guess::NearSolution;
       } else {
         // From no velocity to the measured one the skew changes by metres, also within one
         // neighbourhood (and the published presets always do this): de-skew the points again
         // and extract the surface points anew.
         m = surface_points(filtered, measured, stamp);
         result.surface_point_count = m;
+        guess_kind = Registration::Guess::Prediction;
       }
       deskew = measured;
       guess = out.pose;

@@ -266,7 +266,7 @@ double Registration::solve(SE2& x, const RegistrationParams& params, const SE2* 
 }
 
 RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, const SE2& guess,
-                                        const RegistrationParams& params, const SE2* prior) noexcept {
+                                        const RegistrationParams& params, const SE2* prior, Guess kind) noexcept {
   RegistrationOutcome out;
   out.pose = guess;
   if (keyframes_ == nullptr || keyframes_->empty() || source.empty()) return out;
@@ -274,7 +274,8 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   SE2 previous = guess;
   double previous_cost = std::numeric_limits<double>::infinity();
   for (std::uint32_t pass = 0; pass < params.max_outer_passes; ++pass) {
-    const double radius = params.association_radius_m * (pass == 0 ? 2.0 : 1.0);
+    const bool wide = pass == 0 && kind == Guess::Prediction;
+    const double radius = params.association_radius_m * (wide ? 2.0 : 1.0);
     if (associate(source, x, radius, params) < params.min_correspondences) {
       if (pass == 0) return out;  // nothing to register against
       x = previous;  // the last solution lost its support: keep the one before

@@ -58,7 +58,7 @@ TEST_CASE("presets equal the published configurations", "[config]") {
   CHECK_FALSE(validate(Config{}));
 }
 
-TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the P2D cost, Cauchy, 3 m radius, the prior and lock, the Doppler correction, and the speed work's shortcuts; the default", "[config]") {
+TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 6 keyframes, the P2D cost, Cauchy, 3 m radius, the prior and lock, the Doppler correction, and the speed work's shortcuts; the default", "[config]") {
   const auto ours = preset("cfeard");
   const auto c3 = preset("cfear-3");
   REQUIRE(ours);
@@ -73,6 +73,8 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the P2D cost, C
   CHECK(ours->registration.prior_weight == 10.0);
   CHECK(ours->registration.lock_information == 20.0);
   CHECK(ours->filter.k == 20);
+  CHECK(ours->keyframes.window == 6);
+  CHECK(c3->keyframes.window == 4);
   CHECK(ours->registration.function_tolerance == 1.0e-6);  // the speed work's two shortcuts
   CHECK(ours->motion.refine_moves_points);
   CHECK(c3->registration.association_radius_m == 2.0);  // the papers' radius
@@ -93,6 +95,7 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, the P2D cost, C
   same.registration.prior_weight = c3->registration.prior_weight;
   same.registration.lock_information = c3->registration.lock_information;
   same.filter.k = c3->filter.k;
+  same.keyframes.window = c3->keyframes.window;
   same.registration.function_tolerance = c3->registration.function_tolerance;
   same.motion.refine_moves_points = c3->motion.refine_moves_points;
   same.sensor.doppler_s = c3->sensor.doppler_s;

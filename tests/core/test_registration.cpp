@@ -97,6 +97,33 @@ TEST_CASE("registration recovers a known motion with each cost", "[registration]
   }
 }
 
+TEST_CASE("a prediction is captured from twice the radius, a near solution only refined within it", "[registration]") {
+  const auto [truth, target, source] = known_motion();
+  RegistrationParams rp;
+  rp.cost = Cost::P2P;
+  rp.association_radius_m = 1.0;
+  Setup s;
+  s.keyframes.add(SE2{}, target);
+  s.reg.set_target(s.keyframes, rp);
+  // Near the solution (a refinement after the points moved by centimetres) both agree.
+  const SE2 near = truth * SE2{0.03, -0.02, 0.1 * kDeg};
+  const auto from_prediction = s.reg.align(source, near, rp, nullptr, Registration::Guess::Prediction);
+  const auto from_solution = s.reg.align(source, near, rp, nullptr, Registration::Guess::NearSolution);
+  REQUIRE(from_prediction.converged);
+  REQUIRE(from_solution.converged);
+  CHECK(std::abs(from_solution.pose.x - truth.x) < 0.01);
+  CHECK(std::abs(from_solution.pose.y - truth.y) < 0.01);
+  CHECK(std::abs(from_solution.pose.x - from_prediction.pose.x) < 1e-3);
+  // 1.6 radii off: only the prediction's first pass, at twice the radius, reaches the partners.
+  const SE2 far = truth * SE2{1.6 * rp.association_radius_m, 0.0, 0.0};
+  const auto wide = s.reg.align(source, far, rp, nullptr, Registration::Guess::Prediction);
+  const auto narrow = s.reg.align(source, far, rp, nullptr, Registration::Guess::NearSolution);
+  INFO("radius " << rp.association_radius_m << ": wide x " << wide.pose.x << ", narrow x " << narrow.pose.x);
+  REQUIRE(wide.converged);
+  CHECK(std::abs(wide.pose.x - truth.x) < 0.01);
+  CHECK_FALSE((narrow.converged && std::abs(narrow.pose.x - truth.x) < 0.1));
+}
+
 TEST_CASE("the function tolerance ends the inner iterations: a loose one stops sooner, a tight one is no less accurate", "[registration]") {
   const KnownMotion k = known_motion();  // named, not unpacked: the lambda below uses it
   auto run = [&](double tolerance) {

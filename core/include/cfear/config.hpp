@@ -105,7 +105,7 @@ struct RegistrationParams {
 };
 
 struct KeyframeParams {
-  std::uint32_t window = 4;                // s: keyframes registered against jointly
+  std::uint32_t window = 6;                // s: keyframes registered against jointly
   double translation_m = 1.5;
   double rotation_deg = 5.0;
 };

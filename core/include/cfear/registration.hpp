@@ -54,8 +54,15 @@ class Registration {
   // (nullptr: no prior, e.g. while the velocity is unknown). The reported
   // min_information_eigenvalue is the data's alone, so degeneracy stays visible; the
   // covariance includes the prior.
+  //
+  // `guess`: a prediction (the first pass associates within twice the radius, so that a
+  // prediction off by more than the radius still finds its partners), or the solution for
+  // the same scan before its points were moved by a few centimetres (a refinement of the
+  // de-skew: already within the radius, so every pass uses the radius itself).
+  enum class Guess { Prediction, NearSolution };
   RegistrationOutcome align(std::span<const SurfacePoint> source, const SE2& guess,
-                            const RegistrationParams& params, const SE2* prior = nullptr) noexcept;
+                            const RegistrationParams& params, const SE2* prior = nullptr,
+                            Guess kind = Guess::Prediction) noexcept;
 
   // With no velocity known (start, reset, after a gap) the motion since the keyframe may be
   // several metres, and `align` from "no motion" converges to the nearest minimum: at speed a
