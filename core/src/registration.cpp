@@ -31,8 +31,9 @@ void Registration::set_term(std::uint32_t k, const Eigen::Vector2d& p, const Eig
 Registration::Registration(std::uint32_t max_source_points, std::uint32_t window,
                            std::uint32_t max_surface_points)
     : grid_(window * max_surface_points, window * max_surface_points),
-      targets_(static_cast<std::size_t>(window) * max_surface_points),
-      correspondences_(static_cast<std::size_t>(max_source_points) * window),
+      omega_(static_cast<std::size_t>(window) * max_surface_points),
+      slot_of_(static_cast<std::size_t>(window) * max_surface_points),
+      max_correspondences_(static_cast<std::size_t>(max_source_points) * window),
       terms_(static_cast<std::size_t>(max_source_points) * window / kLanes + 1) {}
 
 void Registration::set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept {
@@ -56,8 +57,8 @@ void Registration::set_target(const KeyframeWindow& keyframes, const Registratio
       const SurfacePoint& t = all[base + i];
       const Eigen::Matrix2d omega =
           target_information(params.cost, t, params.p2d_regularization, params.line_condition);
-      targets_[base + i] = {t.mean,      t.normal, omega(0, 0), omega(0, 1), omega(1, 1), t.planarity,
-                            static_cast<double>(t.count), slot};
+      omega_[base + i] = {omega(0, 0), omega(0, 1), omega(1, 1)};
+      slot_of_[base + i] = static_cast<std::uint8_t>(slot);
       grid_.insert(base + i, t.mean);
     }
   }
@@ -72,7 +73,8 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
   const double cos_limit = std::cos(params.normal_agreement_deg * std::numbers::pi / 180.0);
   const double r2 = radius * radius;
   const Eigen::Matrix2d rot = pose.R();
-  const std::size_t capacity = correspondences_.size();
+  const std::size_t capacity = max_correspondences_;
+  const auto all = keyframes_->all_points();
   std::array<double, kMaxKeyframeWindow> best_d2{};
   std::array<std::uint32_t, kMaxKeyframeWindow> best{};
   for (std::uint32_t s = 0; s < source.size(); ++s) {
@@ -81,20 +83,21 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
     std::fill_n(best_d2.begin(), slots, r2);
     std::fill_n(best.begin(), slots, SpatialGrid::kNone);
     grid_.for_each_near(q, radius, [&](std::uint32_t i) {
-      const Target& t = targets_[i];
+      const SurfacePoint& t = all[i];
       const double d2 = (t.mean - q).squaredNorm();
-      if (d2 < best_d2[t.slot] && n.dot(t.normal) > cos_limit) {
-        best_d2[t.slot] = d2;
-        best[t.slot] = i;
+      const std::uint8_t slot = slot_of_[i];
+      if (d2 < best_d2[slot] && n.dot(t.normal) > cos_limit) {
+        best_d2[slot] = d2;
+        best[slot] = i;
       }
     });
     for (std::uint32_t k = 0; k < slots; ++k) {
       if (best[k] == SpatialGrid::kNone || correspondence_count_ == capacity) continue;
-      const Target& t = targets_[best[k]];
+      const SurfacePoint& t = all[best[k]];
       const double w = correspondence_weight(params.weighting, source[s].count, t.count, source[s].planarity,
                                              t.planarity, n.dot(t.normal));
-      correspondences_[correspondence_count_] = {s, best[k], w};
-      set_term(correspondence_count_, source[s].mean, t.mean, t.o00, t.o01, t.o11, w);
+      const Omega& o = omega_[best[k]];
+      set_term(correspondence_count_, source[s].mean, t.mean, o.o00, o.o01, o.o11, w);
       ++correspondence_count_;
     }
   }

@@ -301,7 +301,7 @@ TEST_CASE("association honours radius and normal agreement, per keyframe", "[reg
   CHECK(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 2.0, rp) == 0);  // 40 deg > 30 deg
   src.normal = Eigen::Vector2d(-std::cos(20.0 * kDeg), std::sin(20.0 * kDeg));
   REQUIRE(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 2.0, rp) == 2);
-  CHECK(reg.correspondences()[0].weight == Approx(std::cos(20.0 * kDeg)));
+  CHECK(reg.similarity_weight(0) == Approx(std::cos(20.0 * kDeg)));
 }
 
 TEST_CASE("similarity weights and robust loss policies", "[registration]") {

@@ -19,13 +19,7 @@
 
 namespace cfear {
 
-inline constexpr std::uint32_t kMaxKeyframeWindow = 64;
-
-struct Correspondence {
-  std::uint32_t source = 0;
-  std::uint32_t target = 0;  // index into KeyframeWindow::all_points()
-  double weight = 1.0;       // similarity weight (robust weights are applied on top)
-};
+inline constexpr std::uint32_t kMaxKeyframeWindow = 64;  // a slot fits a byte
 
 struct RegistrationOutcome {
   bool converged = false;        // false: too few correspondences, or a numerical failure
@@ -76,8 +70,9 @@ class Registration {
   // Association at `pose` with `radius`; exposed for tests. Returns the number found.
   std::uint32_t associate(std::span<const SurfacePoint> source, const SE2& pose, double radius,
                           const RegistrationParams& params) noexcept;
-  std::span<const Correspondence> correspondences() const noexcept {
-    return {correspondences_.data(), correspondence_count_};
+  // The similarity weight of the k-th correspondence found (robust weights come on top).
+  double similarity_weight(std::uint32_t k) const noexcept {
+    return terms_[k / kLanes].weight[k % kLanes];
   }
 
  private:
@@ -91,14 +86,10 @@ class Registration {
   };
   void set_term(std::uint32_t k, const Eigen::Vector2d& p, const Eigen::Vector2d& mu, double o00, double o01,
                 double o11, double weight) noexcept;
-  // What association and the residuals need of a target, packed per keyframe point.
-  struct Target {
-    Eigen::Vector2d mean;
-    Eigen::Vector2d normal;
+  // A target's information Omega (symmetric), per keyframe point; the rest of a target is
+  // read from the keyframe window itself.
+  struct Omega {
     double o00, o01, o11;
-    double planarity;
-    double count;
-    std::uint32_t slot;
   };
 
   // Cost (sum of weighted robust costs) at `pose`, with the normal equations H and g.
@@ -131,8 +122,10 @@ class Registration {
   double target_line_condition_ = -1.0;
   double grid_cell_ = 0.0;
   SpatialGrid grid_;
-  std::vector<Target> targets_;   // per keyframe point (index as in KeyframeWindow::all_points())
-  std::vector<Correspondence> correspondences_;
+  // Per keyframe point (index as in KeyframeWindow::all_points()): its Omega and its slot.
+  std::vector<Omega> omega_;
+  std::vector<std::uint8_t> slot_of_;
+  std::size_t max_correspondences_ = 0;
   std::vector<TermPair> terms_;   // the same correspondences, as the solver reads them
   std::uint32_t correspondence_count_ = 0;
 };
