@@ -68,7 +68,9 @@ void Registration::set_target(const KeyframeWindow& keyframes, const Registratio
 std::uint32_t Registration::associate(std::span<const SurfacePoint> source, const SE2& pose, double radius,
                                       const RegistrationParams& params) noexcept {
   correspondence_count_ = 0;
-  if (keyframes_ == nullptr || keyframes_->empty()) return 0;
+  // The grid, Omega and slots describe the window as it was at set_target(); the points are read
+  // from the window itself, so a window changed since then has no partners until set_target().
+  if (keyframes_ == nullptr || keyframes_->empty() || keyframes_->version() != target_version_) return 0;
   const std::uint32_t slots = std::min(keyframes_->slots(), kMaxKeyframeWindow);
   const double cos_limit = std::cos(params.normal_agreement_deg * std::numbers::pi / 180.0);
   const double r2 = radius * radius;

@@ -302,6 +302,12 @@ TEST_CASE("association honours radius and normal agreement, per keyframe", "[reg
   src.normal = Eigen::Vector2d(-std::cos(20.0 * kDeg), std::sin(20.0 * kDeg));
   REQUIRE(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 2.0, rp) == 2);
   CHECK(reg.similarity_weight(0) == Approx(std::cos(20.0 * kDeg)));
+  // A window changed since set_target() is not read half-updated: no partners until it is
+  // set again.
+  kf.add(SE2{}, std::vector<SurfacePoint>{a});
+  CHECK(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 2.0, rp) == 0);
+  reg.set_target(kf, rp);
+  CHECK(reg.associate(std::vector<SurfacePoint>{src}, SE2{}, 2.0, rp) > 0);
 }
 
 TEST_CASE("similarity weights and robust loss policies", "[registration]") {

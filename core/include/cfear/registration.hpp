@@ -41,7 +41,8 @@ class Registration {
  public:
   Registration(std::uint32_t max_source_points, std::uint32_t window, std::uint32_t max_surface_points);
 
-  // Rebuilds the neighbour grid when the keyframes changed (cheap no-op otherwise).
+  // Rebuilds the neighbour grid when the keyframes changed (cheap no-op otherwise). Call it
+  // after every change of the window: until then association finds nothing.
   void set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept;
 
   // `prior`: the constant-velocity prediction, weighted by params.prior_weight in the cost
