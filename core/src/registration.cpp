@@ -123,23 +123,28 @@ double Registration::evaluate(const SE2& pose, const RegistrationParams& params,
   return accumulate<QuadraticLoss>(pose, QuadraticLoss(params.loss_scale), h, g);
 }
 
-template <typename Kernel>
-double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h,
-                                Eigen::Vector3d& g) const noexcept {
+template <typename Visit>
+void Registration::for_each_pair(const SE2& pose, Visit&& visit) const noexcept {
   const Lanes c = Lanes{} + std::cos(pose.yaw);
   const Lanes s = Lanes{} + std::sin(pose.yaw);
   const Lanes x = Lanes{} + pose.x;
   const Lanes y = Lanes{} + pose.y;
-  // Two correspondences per step, accumulated per lane: the upper triangle of H, then g.
+  for (std::uint32_t k = 0; k < correspondence_count_; k += kLanes) {
+    const TermPair& t = terms_[k / kLanes];
+    visit(point_to_target(c, s, x, y, load_lanes(t.px), load_lanes(t.py), load_lanes(t.tx), load_lanes(t.ty),
+                          load_lanes(t.o00), load_lanes(t.o01), load_lanes(t.o11)),
+          load_lanes(t.weight));
+  }
+}
+
+template <typename Kernel>
+double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h,
+                                Eigen::Vector3d& g) const noexcept {
+  // Accumulated per lane: the upper triangle of H, then g.
   Lanes h00{}, h01{}, h02{}, h11{}, h12{}, h22{};
   Lanes g0{}, g1{}, g2{};
   Lanes cost{};
-  for (std::uint32_t k = 0; k < correspondence_count_; k += kLanes) {
-    const TermPair& t = terms_[k / kLanes];
-    const TermPieces<Lanes> q =
-        point_to_target(c, s, x, y, load_lanes(t.px), load_lanes(t.py), load_lanes(t.tx), load_lanes(t.ty),
-                        load_lanes(t.o00), load_lanes(t.o01), load_lanes(t.o11));
-    const Lanes weight = load_lanes(t.weight);
+  for_each_pair(pose, [&](const TermPieces<Lanes>& q, const Lanes& weight) {
     const Lanes w = weight * kernel.weight(q.e2);
     cost += weight * kernel.cost(q.e2);
     h00 += w * q.h00;
@@ -151,7 +156,7 @@ double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Ma
     g0 += w * q.g0;
     g1 += w * q.g1;
     g2 += w * q.g2;
-  }
+  });
   h << lane_sum(h00), lane_sum(h01), lane_sum(h02), lane_sum(h01), lane_sum(h11), lane_sum(h12), lane_sum(h02),
       lane_sum(h12), lane_sum(h22);
   g << lane_sum(g0), lane_sum(g1), lane_sum(g2);
@@ -172,18 +177,8 @@ double Registration::support(const SE2& pose, const RegistrationParams& params) 
 
 template <typename Kernel>
 double Registration::support_with(const SE2& pose, const Kernel& kernel) const noexcept {
-  const Lanes c = Lanes{} + std::cos(pose.yaw);
-  const Lanes s = Lanes{} + std::sin(pose.yaw);
-  const Lanes x = Lanes{} + pose.x;
-  const Lanes y = Lanes{} + pose.y;
   Lanes sum{};
-  for (std::uint32_t k = 0; k < correspondence_count_; k += kLanes) {
-    const TermPair& t = terms_[k / kLanes];
-    const TermPieces<Lanes> q =
-        point_to_target(c, s, x, y, load_lanes(t.px), load_lanes(t.py), load_lanes(t.tx), load_lanes(t.ty),
-                        load_lanes(t.o00), load_lanes(t.o01), load_lanes(t.o11));
-    sum += load_lanes(t.weight) * kernel.weight(q.e2);
-  }
+  for_each_pair(pose, [&](const TermPieces<Lanes>& q, const Lanes& weight) { sum += weight * kernel.weight(q.e2); });
   return lane_sum(sum);
 }
 

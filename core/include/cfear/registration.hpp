@@ -93,6 +93,9 @@ class Registration {
     double o00, o01, o11;
   };
 
+  // Calls visit(TermPieces<Lanes>, similarity weights) for each pair of correspondences at `pose`.
+  template <typename Visit>
+  void for_each_pair(const SE2& pose, Visit&& visit) const noexcept;
   // Cost (sum of weighted robust costs) at `pose`, with the normal equations H and g.
   double evaluate(const SE2& pose, const RegistrationParams& params, Eigen::Matrix3d& h,
                   Eigen::Vector3d& g) const noexcept;
