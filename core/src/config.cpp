@@ -290,12 +290,13 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
   c.motion.refine_moves_points = false;
   c.sensor.doppler_s = 0.0;  // the papers correct no Doppler shift
   if (name == "cfeard") {
-    c.registration.function_tolerance = 1.0e-6;
+    c.registration.function_tolerance = 1.0e-4;
     c.motion.refine_moves_points = true;
     // Ours, chosen on the accuracy suite's tuning half (docs/accuracy.md): CFEAR-3's front
-    // end (r = 3 m, intensity-weighted surfaces) with k = 20 (half the cost of k = 40) and 6
+    // end (r = 3 m, intensity-weighted surfaces) with k = 20 (half the cost of k = 40) and 7
     // keyframes (each scan's heading measured against more of the recent past; paid for by
-    // the two-lane residual loop and a refinement pass that starts from its solution); a
+    // the two-lane residual loop, a refinement pass that starts from its solution and a
+    // pass that stops once a step gains less than 1e-4 of the cost); a
     // point-to-distribution cost, (0.01 I + Sigma)^-1 per target: a wall piece is
     // measured across and barely along itself, a post in both directions, with no threshold
     // deciding which is which; a redescending (Cauchy) loss at 0.32 (in the P2D residual's
@@ -314,7 +315,7 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.prior_weight = 10.0;
     c.registration.lock_information = 20.0;
     c.registration.degenerate_eigenvalue = 10.0;
-    c.keyframes.window = 6;
+    c.keyframes.window = 7;
     c.surface.resolution_m = 3.0;
     c.filter.k = 20;
     c.surface.intensity_weighting = true;

@@ -73,9 +73,9 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 6 keyframes, th
   CHECK(ours->registration.prior_weight == 10.0);
   CHECK(ours->registration.lock_information == 20.0);
   CHECK(ours->filter.k == 20);
-  CHECK(ours->keyframes.window == 6);
+  CHECK(ours->keyframes.window == 7);
   CHECK(c3->keyframes.window == 4);
-  CHECK(ours->registration.function_tolerance == 1.0e-6);  // the speed work's two shortcuts
+  CHECK(ours->registration.function_tolerance == 1.0e-4);  // the speed work's two shortcuts
   CHECK(ours->motion.refine_moves_points);
   CHECK(c3->registration.association_radius_m == 2.0);  // the papers' radius
   CHECK(c3->filter.k == 40);

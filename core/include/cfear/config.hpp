@@ -80,9 +80,11 @@ struct RegistrationParams {
   Weighting weighting = Weighting::Similarity;
   Solver solver = Solver::LevenbergMarquardt;
   std::uint32_t inner_iterations = 20;
-  // Inner iterations stop once a step lowers the cost by less than this fraction of it
-  // (Ceres' default function tolerance, which the published implementation runs with).
-  double function_tolerance = 1.0e-6;
+  // Inner iterations stop once a step lowers the cost by less than this fraction of it. The
+  // outer passes associate and solve again anyway, so 1e-4 loses nothing measurable against
+  // Ceres' default 1e-6 and saves about a third of the iterations (docs/accuracy.md, "A
+  // seventh round"); the published presets iterate to 1e-12.
+  double function_tolerance = 1.0e-4;
   std::uint32_t min_outer_passes = 3;
   std::uint32_t max_outer_passes = 8;
   double min_relative_improvement = 1.0e-5;
@@ -105,7 +107,7 @@ struct RegistrationParams {
 };
 
 struct KeyframeParams {
-  std::uint32_t window = 6;                // s: keyframes registered against jointly
+  std::uint32_t window = 7;                // s: keyframes registered against jointly
   double translation_m = 1.5;
   double rotation_deg = 5.0;
 };
