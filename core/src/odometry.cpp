@@ -57,6 +57,11 @@ struct Odometry::Impl {
   // The current surface points, de-skewed with `from`, as if de-skewed with `to`.
   void redeskew_surface(std::uint32_t m, const Velocity2& from, const Velocity2& to) noexcept;
   void rebuild_first_keyframe(const Velocity2& v) noexcept;
+  // The start search (no velocity known), each start judged with the points as they read at
+  // the velocity it implies; leaves the winner's points in `surface` (count `m`) and its
+  // velocity in `deskew`.
+  RegistrationOutcome search_start(std::span<const PolarPoint> filtered, const SE2& guess, double dt,
+                                   std::int64_t stamp, Velocity2& deskew, std::uint32_t& m) noexcept;
 
   Config config;
   const StageClock* clock;
@@ -123,7 +128,32 @@ void Odometry::Impl::rebuild_first_keyframe(const Velocity2& v) noexcept {
   const std::uint32_t m = surface_points({first_polar.data(), first_count}, v, first_stamp);
   keyframes.clear();
   keyframes.add(kf_pose, {surface.data(), m});
-  first_provisional = false;
+}
+
+RegistrationOutcome Odometry::Impl::search_start(std::span<const PolarPoint> filtered, const SE2& guess, double dt,
+                                                 std::int64_t stamp, Velocity2& deskew, std::uint32_t& m) noexcept {
+  const RegistrationParams& rp = config.registration;
+  if (!(dt > 0.0) || (!config.motion.compensate && config.sensor.doppler_s == 0.0)) {
+    return registration.align_from_start({surface.data(), m}, guess, rp);
+  }
+  // A start offset implies a velocity, and so a de-skew and a Doppler correction of this scan
+  // and of a first keyframe still without its own. Judged with both left uncorrected, two
+  // scans' alike Doppler bends make "no motion" the best start along walls (docs/accuracy.md,
+  // "A seventh round"). Each start extracts both anew: merely moving the surface points to its
+  // velocity (as the refinement does) does not rank the starts right there. Once per start.
+  const auto velocity_of = [dt](double dx) { return Velocity2{dx / dt, 0.0, 0.0}; };
+  const auto source_for = [&](double dx) -> std::span<const SurfacePoint> {
+    if (first_provisional && keyframes.size() == 1) {
+      rebuild_first_keyframe(velocity_of(dx));
+      registration.set_target(keyframes, rp);
+    }
+    m = surface_points(filtered, velocity_of(dx), stamp);
+    return {surface.data(), m};
+  };
+  const RegistrationOutcome out = registration.align_from_start(guess, rp, source_for);
+  source_for(out.start_offset_m);  // what follows continues from the winner's points
+  deskew = velocity_of(out.start_offset_m);
+  return out;
 }
 
 const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
@@ -202,7 +232,8 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
       if (velocity_trusted) {
         out = registration.align({surface.data(), m}, guess, rp, &prediction, guess_kind);
       } else if (pass == 0 && !velocity_known) {
-        out = registration.align_from_start({surface.data(), m}, guess, rp);
+        out = search_start(filtered, guess, dt, stamp, deskew, m);
+        result.surface_point_count = m;
       } else {
         out = registration.align({surface.data(), m}, guess, rp, nullptr, guess_kind);
       }
@@ -210,7 +241,10 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
       const Velocity2 measured = se2_log(previous_pose.inverse() * out.pose, dt);
       const bool redo_keyframe = first_provisional && keyframes.size() == 1;
       if (!redo_keyframe && !skew_differs(measured, deskew, half_sweep)) break;
-      if (redo_keyframe) rebuild_first_keyframe(measured);
+      if (redo_keyframe) {
+        rebuild_first_keyframe(measured);
+        first_provisional = false;
+      }
       if (velocity_known && config.motion.refine_moves_points) {
         // A known velocity changes little from scan to scan: moving the surface points is
         // nearly as good as extracting them again, and costs nothing next to it.

@@ -330,24 +330,4 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   return out;
 }
 
-RegistrationOutcome Registration::align_from_start(std::span<const SurfacePoint> source, const SE2& guess,
-                                                   const RegistrationParams& params) noexcept {
-  RegistrationOutcome best;
-  best.pose = guess;
-  double best_support = -1.0;
-  std::uint32_t iterations = 0;
-  for (const double dx : kStartOffsets_m) {
-    RegistrationOutcome out = align(source, guess * SE2{dx, 0.0, 0.0}, params, nullptr);
-    iterations += out.iterations;
-    if (!out.converged) continue;
-    const double s = support(out.pose, params);  // correspondences of the solution's last pass
-    if (s > best_support) {
-      best_support = s;
-      best = out;
-    }
-  }
-  best.iterations = iterations;
-  return best;
-}
-
 }  // namespace cfear

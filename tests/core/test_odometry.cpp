@@ -128,9 +128,9 @@ TEST_CASE("down a featureless corridor the motion prior dead-reckons along the t
     corridor.poles.push_back({Eigen::Vector2d(x + 3.5, -4.0), 0.2, 90.0});
   }
   const synth::Trajectory traj({{20.0, 10.0, 0.0}});
-  // A sensor without the Doppler shift, the estimator told so, and a drive that is already
-  // moving at its first scan: what this guards. With the Doppler shift (corrected or not), or
-  // starting from rest, the estimate stands still here (open: docs/accuracy.md, "Doppler").
+  // A drive that is already moving at its first scan, on a sensor without the Doppler shift
+  // (the estimator told so) and on one with it: what this guards. Starting from rest, the
+  // estimate still stands still here (open: docs/accuracy.md, "A seventh round").
   synth::ScanSpec spec = test_spec();
   spec.doppler_s = 0.0;
   const auto drive = [&](const Config& config) { return test::run_drive(config, traj, corridor, spec, 80); };
@@ -157,4 +157,21 @@ TEST_CASE("down a featureless corridor the motion prior dead-reckons along the t
   // cross-track error follows it. Bounded, not small: see docs/accuracy.md.
   CHECK(std::abs(a.estimate.back().y - a.truth.back().y) < 0.02 * a.path_length);
   CHECK(a.final_yaw_error_deg < 1.5);
+
+  // With the Doppler shift, corrected: the two first scans, registered before any velocity is
+  // known, carry alike Doppler bends when left uncorrected, and along the walls those fit "no
+  // motion" best. The start search judges each start with both scans corrected (and
+  // de-skewed) for the motion it implies, so the poles decide the first pair.
+  const synth::ScanSpec doppler_spec = test_spec();
+  const Config corrected = *preset("cfeard");
+  REQUIRE(corrected.sensor.doppler_s == doppler_spec.doppler_s);
+  const auto d = test::run_drive(corrected, traj, corridor, doppler_spec, 80);
+  const double e_doppler = std::abs(d.estimate.back().x - d.truth.back().x);
+  INFO("with the Doppler shift: along-track " << e_doppler << " m, cross-track "
+                                              << d.estimate.back().y - d.truth.back().y << " m, yaw "
+                                              << d.final_yaw_error_deg << " deg");
+  CHECK(not_tracking(d) == 0);
+  CHECK(e_doppler < 0.02 * d.path_length);
+  CHECK(std::abs(d.estimate.back().y - d.truth.back().y) < 0.02 * d.path_length);
+  CHECK(d.final_yaw_error_deg < 1.5);
 }

@@ -458,3 +458,37 @@ TEST_CASE("with no velocity known, the start search finds a motion of metres tha
   REQUIRE(still.converged);
   CHECK(still.pose.t().norm() < 0.01);
 }
+
+TEST_CASE("the start search judges each start with the source points its motion implies", "[registration]") {
+  // The source reads right only when prepared for the motion of the 5 m start; prepared for
+  // any other start it carries a bend along its bearings (as a wrong Doppler correction
+  // leaves one), 0.4 m at the front and back. Every start is still tried, in order, and the
+  // winner's offset is reported.
+  const std::vector<SurfacePoint> target = known_motion().target;
+  const SE2 truth{5.3, 0.2, 1.0 * kDeg};
+  const auto source = moved(target, truth);
+  std::vector<SurfacePoint> bent = source;
+  for (auto& s : bent) {
+    const double range = s.mean.norm();
+    if (range > 0.0) s.mean += 0.4 * (s.mean.x() / range) * (s.mean / range);
+  }
+  RegistrationParams rp;
+  Setup s;
+  s.keyframes.add(SE2{}, target);
+  s.reg.set_target(s.keyframes, rp);
+  std::vector<double> asked;
+  const auto found = s.reg.align_from_start(SE2{}, rp, [&](double dx) -> std::span<const SurfacePoint> {
+    asked.push_back(dx);
+    return dx == 5.0 ? std::span<const SurfacePoint>(source) : std::span<const SurfacePoint>(bent);
+  });
+  REQUIRE(asked.size() == std::size(Registration::kStartOffsets_m));
+  CHECK(std::equal(asked.begin(), asked.end(), std::begin(Registration::kStartOffsets_m)));
+  REQUIRE(found.converged);
+  CHECK(found.start_offset_m == 5.0);
+  CHECK(std::abs(found.pose.x - truth.x) < 0.01);
+  CHECK(std::abs(found.pose.y - truth.y) < 0.01);
+  // With the bent points at every start the search still converges, but not as well.
+  const auto fixed = s.reg.align_from_start(bent, SE2{}, rp);
+  REQUIRE(fixed.converged);
+  CHECK((fixed.pose.t() - truth.t()).norm() > (found.pose.t() - truth.t()).norm());
+}

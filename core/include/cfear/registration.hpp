@@ -35,6 +35,7 @@ struct RegistrationOutcome {
   std::uint32_t iterations = 0;
   std::uint32_t outer_passes = 0;
   std::uint32_t locked_directions = 0;  // held at the prior: the data did not constrain them
+  double start_offset_m = 0.0;          // align_from_start: the offset whose start won
 };
 
 class Registration {
@@ -66,7 +67,16 @@ class Registration {
   // the scan agrees with: the largest robust support (sum of weight x robust weight).
   static constexpr double kStartOffsets_m[] = {0.0, 2.5, 5.0, 7.5, 10.0, -2.5};
   RegistrationOutcome align_from_start(std::span<const SurfacePoint> source, const SE2& guess,
-                                       const RegistrationParams& params) noexcept;
+                                       const RegistrationParams& params) noexcept {
+    return align_from_start(guess, params, [source](double) { return source; });
+  }
+  // The same with the source points prepared for each start: `source_for(offset_m)` returns
+  // them as they read if the scan moved by that offset (the motion a start implies changes
+  // their de-skew and Doppler correction). It may change the keyframe window too, and then
+  // calls set_target() itself. The points last returned are those of kStartOffsets_m's last.
+  template <typename SourceFor>  // std::span<const SurfacePoint>(double offset_m)
+  RegistrationOutcome align_from_start(const SE2& guess, const RegistrationParams& params,
+                                       SourceFor&& source_for) noexcept;
 
   // Association at `pose` with `radius`; exposed for tests. Returns the number found.
   std::uint32_t associate(std::span<const SurfacePoint> source, const SE2& pose, double radius,
@@ -133,5 +143,28 @@ class Registration {
   std::vector<TermPair> terms_;   // the same correspondences, as the solver reads them
   std::uint32_t correspondence_count_ = 0;
 };
+
+template <typename SourceFor>
+RegistrationOutcome Registration::align_from_start(const SE2& guess, const RegistrationParams& params,
+                                                   SourceFor&& source_for) noexcept {
+  RegistrationOutcome best;
+  best.pose = guess;
+  double best_support = -1.0;
+  std::uint32_t iterations = 0;
+  for (const double dx : kStartOffsets_m) {
+    const std::span<const SurfacePoint> source = source_for(dx);
+    RegistrationOutcome out = align(source, guess * SE2{dx, 0.0, 0.0}, params, nullptr);
+    iterations += out.iterations;
+    if (!out.converged) continue;
+    const double s = support(out.pose, params);  // correspondences of the solution's last pass
+    if (s > best_support) {
+      best_support = s;
+      best = out;
+      best.start_offset_m = dx;
+    }
+  }
+  best.iterations = iterations;
+  return best;
+}
 
 }  // namespace cfear
