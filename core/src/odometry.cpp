@@ -133,10 +133,9 @@ void Odometry::Impl::rebuild_first_keyframe(const Velocity2& v) noexcept {
 RegistrationOutcome Odometry::Impl::search_start(std::span<const PolarPoint> filtered, const SE2& guess, double dt,
                                                  std::int64_t stamp, Velocity2& deskew, std::uint32_t& m) noexcept {
   const RegistrationParams& rp = config.registration;
-  if (!(dt > 0.0) || (!config.motion.compensate && config.sensor.doppler_s == 0.0)) {
-    return registration.align_from_start({surface.data(), m}, guess, rp);
-  }
-  // A start offset implies a velocity, and so a de-skew and a Doppler correction of this scan
+  // The published presets correct no Doppler shift and search with the points as they are.
+  if (!(dt > 0.0) || config.sensor.doppler_s == 0.0) return registration.align_from_start({surface.data(), m}, guess, rp);
+  // A start offset implies a velocity, and so a Doppler correction and a de-skew of this scan
   // and of a first keyframe still without its own. Judged with both left uncorrected, two
   // scans' alike Doppler bends make "no motion" the best start along walls (docs/accuracy.md,
   // "A seventh round"). Each start extracts both anew: merely moving the surface points to its
