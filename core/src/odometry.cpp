@@ -134,7 +134,9 @@ RegistrationOutcome Odometry::Impl::search_start(std::span<const PolarPoint> fil
                                                  std::int64_t stamp, Velocity2& deskew, std::uint32_t& m) noexcept {
   const RegistrationParams& rp = config.registration;
   // The published presets correct no Doppler shift and search with the points as they are.
-  if (!(dt > 0.0) || config.sensor.doppler_s == 0.0) return registration.align_from_start({surface.data(), m}, guess, rp);
+  if (!(dt > 0.0) || config.sensor.doppler_s == 0.0) {
+    return registration.align_from_start({surface.data(), m}, guess, rp);
+  }
   // A start offset implies a velocity, and so a Doppler correction and a de-skew of this scan
   // and of a first keyframe still without its own. Judged with both left uncorrected, two
   // scans' alike Doppler bends make "no motion" the best start along walls (docs/accuracy.md,

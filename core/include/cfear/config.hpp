@@ -82,8 +82,8 @@ struct RegistrationParams {
   std::uint32_t inner_iterations = 20;
   // Inner iterations stop once a step lowers the cost by less than this fraction of it. The
   // outer passes associate and solve again anyway, so 1e-4 loses nothing measurable against
-  // Ceres' default 1e-6 and saves about a third of the iterations (docs/accuracy.md, "A
-  // seventh round"); the published presets iterate to 1e-12.
+  // Ceres' default 1e-6 and saves nearly half of the iterations (docs/accuracy.md, "A seventh
+  // round"); the published presets iterate to 1e-12.
   double function_tolerance = 1.0e-4;
   std::uint32_t min_outer_passes = 3;
   std::uint32_t max_outer_passes = 8;
