@@ -119,7 +119,9 @@ constexpr std::array kEntries{
     entry<&C::registration, &RegistrationParams::loss_scale>("registration.loss_scale", "",
                                                              "Huber delta / Cauchy c"),
     entry<&C::registration, &RegistrationParams::association_radius_m>(
-        "registration.association_radius_m", "m", "nearest-neighbour radius (doubled on the first pass)"),
+        "registration.association_radius_m", "m", "nearest-neighbour radius"),
+    entry<&C::registration, &RegistrationParams::widen_first_pass>(
+        "registration.widen_first_pass", "", "the first pass from a prediction associates within twice the radius"),
     entry<&C::registration, &RegistrationParams::normal_agreement_deg>(
         "registration.normal_agreement_deg", "deg", "largest angle between associated normals"),
     entry<&C::registration, &RegistrationParams::weighting>("registration.weighting", "",
@@ -280,6 +282,7 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
   c.registration.prior_weight = 0.0;  // the papers' cost has no motion prior
   c.registration.lock_information = 0.0;
   c.registration.association_radius_m = 2.0;
+  c.registration.widen_first_pass = true;
   c.registration.weighting = Weighting::Similarity;
   c.keyframes.translation_m = 1.5;
   c.keyframes.rotation_deg = 5.0;
@@ -293,19 +296,20 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.function_tolerance = 1.0e-4;
     c.motion.refine_moves_points = true;
     // Ours, chosen on the accuracy suite's tuning half (docs/accuracy.md): CFEAR-3's front
-    // end (r = 3 m, intensity-weighted surfaces) with k = 20 (half the cost of k = 40) and 7
+    // end (r = 3 m, intensity-weighted surfaces) with k = 20 (half the cost of k = 40) and 8
     // keyframes (each scan's heading measured against more of the recent past; paid for by
-    // the two-lane residual loop, a refinement pass that starts from its solution and a
-    // pass that stops once a step gains less than 1e-4 of the cost); a
-    // point-to-distribution cost, (0.01 I + Sigma)^-1 per target: a wall piece is
-    // measured across and barely along itself, a post in both directions, with no threshold
-    // deciding which is which; a redescending (Cauchy) loss at 0.32 (in the P2D residual's
-    // units), which discounts moving vehicles; a 3 m association radius, so the first pass
-    // still finds partners at the onset of a 40 deg/s turn; and the constant-velocity prior at
-    // 10 with the lock at 20, which hold what little along-track information a featureless
-    // corridor's walls give at the prediction instead of letting the sensor-attached wall
-    // pattern pull it toward standing still. (The same estimator as P2D with Sigma inflated
-    // tenfold at regularisation 0.1, Cauchy 0.1, prior 1 and lock 2: the cost scaled by 10.)
+    // the two-lane residual loop, a refinement pass that starts from its solution, a pass
+    // that stops once a step gains less than 1e-4 of the cost, and a first pass at the
+    // nominal radius); a point-to-distribution cost, (0.01 I + Sigma)^-1 per target: a wall
+    // piece is measured across and barely along itself, a post in both directions, with no
+    // threshold deciding which is which; a redescending (Cauchy) loss at 0.32 (in the P2D
+    // residual's units), which discounts moving vehicles; a 3 m association radius, so the
+    // first pass still finds partners at the onset of a 40 deg/s turn without being widened;
+    // and the constant-velocity prior at 10 with the lock at 20, which hold what little
+    // along-track information a featureless corridor's walls give at the prediction instead
+    // of letting the sensor-attached wall pattern pull it toward standing still. (The same
+    // estimator as P2D with Sigma inflated tenfold at regularisation 0.1, Cauchy 0.1, prior 1
+    // and lock 2: the cost scaled by 10.)
     c.sensor.doppler_s = sensor_doppler_s(sensor);  // 0 for a sensor it does not know
     c.registration.cost = Cost::P2D;
     c.registration.p2d_regularization = 0.01;
@@ -315,7 +319,8 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.prior_weight = 10.0;
     c.registration.lock_information = 20.0;
     c.registration.degenerate_eigenvalue = 10.0;
-    c.keyframes.window = 7;
+    c.registration.widen_first_pass = false;
+    c.keyframes.window = 8;
     c.surface.resolution_m = 3.0;
     c.filter.k = 20;
     c.surface.intensity_weighting = true;

@@ -274,7 +274,7 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   SE2 previous = guess;
   double previous_cost = std::numeric_limits<double>::infinity();
   for (std::uint32_t pass = 0; pass < params.max_outer_passes; ++pass) {
-    const bool wide = pass == 0 && kind == Guess::Prediction;
+    const bool wide = pass == 0 && kind == Guess::Prediction && params.widen_first_pass;
     const double radius = params.association_radius_m * (wide ? 2.0 : 1.0);
     if (associate(source, x, radius, params) < params.min_correspondences) {
       if (pass == 0) return out;  // nothing to register against
@@ -284,7 +284,7 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
     ++out.outer_passes;
     SE2 solved = x;
     const double cost = solve(solved, params, prior, out.iterations);
-    // Pass 0 uses the doubled radius, so its cost is not comparable with later passes.
+    // Pass 0 may use the doubled radius (widen_first_pass), so its cost is not compared.
     if (pass >= 2 && cost > previous_cost) {
       x = previous;  // re-association made it worse: revert
       break;

@@ -58,7 +58,7 @@ TEST_CASE("presets equal the published configurations", "[config]") {
   CHECK_FALSE(validate(Config{}));
 }
 
-TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 6 keyframes, the P2D cost, Cauchy, 3 m radius, the prior and lock, the Doppler correction, and the speed work's shortcuts; the default", "[config]") {
+TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 8 keyframes, the P2D cost, Cauchy, 3 m radius not widened on the first pass, the prior and lock, the Doppler correction, and the speed work's shortcuts; the default", "[config]") {
   const auto ours = preset("cfeard");
   const auto c3 = preset("cfear-3");
   REQUIRE(ours);
@@ -73,7 +73,9 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 6 keyframes, th
   CHECK(ours->registration.prior_weight == 10.0);
   CHECK(ours->registration.lock_information == 20.0);
   CHECK(ours->filter.k == 20);
-  CHECK(ours->keyframes.window == 7);
+  CHECK(ours->keyframes.window == 8);
+  CHECK_FALSE(ours->registration.widen_first_pass);
+  CHECK(c3->registration.widen_first_pass);  // as the published presets' figures were established
   CHECK(c3->keyframes.window == 4);
   CHECK(ours->registration.function_tolerance == 1.0e-4);  // the speed work's two shortcuts
   CHECK(ours->motion.refine_moves_points);
@@ -92,6 +94,7 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 6 keyframes, th
   same.registration.p2d_regularization = c3->registration.p2d_regularization;
   same.registration.degenerate_eigenvalue = c3->registration.degenerate_eigenvalue;
   same.registration.association_radius_m = c3->registration.association_radius_m;
+  same.registration.widen_first_pass = c3->registration.widen_first_pass;
   same.registration.prior_weight = c3->registration.prior_weight;
   same.registration.lock_information = c3->registration.lock_information;
   same.filter.k = c3->filter.k;
@@ -154,6 +157,10 @@ TEST_CASE("set_parameter rejects bad text naming the key", "[config]") {
   CHECK(set_parameter(c, "filter.k", ""));
   CHECK(set_parameter(c, "filter.z_min", "6O"));
   CHECK(set_parameter(c, "sensor.clockwise", "maybe"));
+  e = set_parameter(c, "registration.widen_first_pass", "perhaps");
+  REQUIRE(e);
+  CHECK(e->find("registration.widen_first_pass") != std::string::npos);
+  CHECK_FALSE(c.registration.widen_first_pass);  // left as it was
   e = set_parameter(c, "registration.cost", "p2x");
   REQUIRE(e);
   CHECK(e->find("p2l") != std::string::npos);

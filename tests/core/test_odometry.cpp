@@ -134,6 +134,16 @@ TEST_CASE("down a featureless corridor the motion prior dead-reckons along the t
   synth::ScanSpec spec = test_spec();
   spec.doppler_s = 0.0;
   const auto drive = [&](const Config& config) { return test::run_drive(config, traj, corridor, spec, 80); };
+  // Tracked all the way, along-track and cross-track within 2 % of the path. Cross-track
+  // position and heading come from the walls, but as increments: the heading drifts (~0.9 deg
+  // here, from the wall returns smeared at grazing incidence) and the cross-track error
+  // follows it. Bounded, not small: see docs/accuracy.md.
+  const auto check_holds_track = [](const test::DriveReport& r) {
+    CHECK(not_tracking(r) == 0);
+    CHECK(std::abs(r.estimate.back().x - r.truth.back().x) < 0.02 * r.path_length);
+    CHECK(std::abs(r.estimate.back().y - r.truth.back().y) < 0.02 * r.path_length);
+    CHECK(r.final_yaw_error_deg < 1.5);
+  };
   Config with = *preset("cfeard");
   with.sensor.doppler_s = 0.0;
   Config without = with;  // the published estimators' behaviour
@@ -146,17 +156,11 @@ TEST_CASE("down a featureless corridor the motion prior dead-reckons along the t
   INFO("along-track error after " << a.path_length << " m: with the prior " << e_with << " m, without "
                                   << e_without << " m; cross-track " << a.estimate.back().y - a.truth.back().y
                                   << " m, yaw " << a.final_yaw_error_deg << " deg");
-  CHECK(not_tracking(a) == 0);
   CHECK(a.path_length > 190.0);
   // Without the prior the scans, whose sensor-attached artefacts look alike from scan to
   // scan, pull the along-track motion toward standing still; the prior and lock hold it.
   CHECK(e_without > 2.0 * e_with);
-  CHECK(e_with < 0.02 * a.path_length);
-  // Cross-track position and heading come from the walls, but as increments: the heading
-  // drifts (~0.9 deg here, from the wall returns smeared at grazing incidence) and the
-  // cross-track error follows it. Bounded, not small: see docs/accuracy.md.
-  CHECK(std::abs(a.estimate.back().y - a.truth.back().y) < 0.02 * a.path_length);
-  CHECK(a.final_yaw_error_deg < 1.5);
+  check_holds_track(a);
 
   // With the Doppler shift, corrected: the two first scans, registered before any velocity is
   // known, carry alike Doppler bends when left uncorrected, and along the walls those fit "no
@@ -166,12 +170,8 @@ TEST_CASE("down a featureless corridor the motion prior dead-reckons along the t
   const Config corrected = *preset("cfeard");
   REQUIRE(corrected.sensor.doppler_s == doppler_spec.doppler_s);
   const auto d = test::run_drive(corrected, traj, corridor, doppler_spec, 80);
-  const double e_doppler = std::abs(d.estimate.back().x - d.truth.back().x);
-  INFO("with the Doppler shift: along-track " << e_doppler << " m, cross-track "
+  INFO("with the Doppler shift: along-track " << d.estimate.back().x - d.truth.back().x << " m, cross-track "
                                               << d.estimate.back().y - d.truth.back().y << " m, yaw "
                                               << d.final_yaw_error_deg << " deg");
-  CHECK(not_tracking(d) == 0);
-  CHECK(e_doppler < 0.02 * d.path_length);
-  CHECK(std::abs(d.estimate.back().y - d.truth.back().y) < 0.02 * d.path_length);
-  CHECK(d.final_yaw_error_deg < 1.5);
+  check_holds_track(d);
 }

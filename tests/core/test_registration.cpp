@@ -97,11 +97,12 @@ TEST_CASE("registration recovers a known motion with each cost", "[registration]
   }
 }
 
-TEST_CASE("a prediction is captured from twice the radius, a near solution only refined within it", "[registration]") {
+TEST_CASE("a widened first pass captures a prediction from twice the radius; unwidened, and from a near solution, only within it", "[registration]") {
   const auto [truth, target, source] = known_motion();
   RegistrationParams rp;
   rp.cost = Cost::P2P;
   rp.association_radius_m = 1.0;
+  rp.widen_first_pass = true;  // the published presets'; cfeard's is not widened
   Setup s;
   s.keyframes.add(SE2{}, target);
   s.reg.set_target(s.keyframes, rp);
@@ -122,6 +123,13 @@ TEST_CASE("a prediction is captured from twice the radius, a near solution only 
   REQUIRE(wide.converged);
   CHECK(std::abs(wide.pose.x - truth.x) < 0.01);
   CHECK_FALSE((narrow.converged && std::abs(narrow.pose.x - truth.x) < 0.1));
+  // Not widened, a prediction is treated as a near solution is: it stays out of reach.
+  RegistrationParams unwidened = rp;
+  unwidened.widen_first_pass = false;
+  const auto plain = s.reg.align(source, far, unwidened, nullptr, Registration::Guess::Prediction);
+  INFO("not widened: x " << plain.pose.x);
+  CHECK_FALSE((plain.converged && std::abs(plain.pose.x - truth.x) < 0.1));
+  CHECK(plain.pose.x == Approx(narrow.pose.x).margin(1e-9));
 }
 
 TEST_CASE("the function tolerance ends the inner iterations: a loose one stops sooner, a tight one is no less accurate", "[registration]") {

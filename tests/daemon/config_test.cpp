@@ -97,6 +97,11 @@ TEST_CASE("errors name the key and the line") {
     CHECK_THAT(e, Catch::Contains("test.toml:3") && Catch::Contains("radar.port") &&
                       Catch::Contains("expected an integer"));
   }
+  SECTION("an estimator switch given a number") {
+    CHECK_THAT(error_of("[estimator.registration]\nwiden_first_pass = 1\n"),
+               Catch::Contains("test.toml:2") && Catch::Contains("estimator.registration.widen_first_pass") &&
+                   Catch::Contains("expected true or false"));
+  }
   SECTION("out of range") {
     const auto e = error_of("[radar]\nport = 70000\n");
     CHECK_THAT(e, Catch::Contains("test.toml:2") && Catch::Contains("radar.port") && Catch::Contains("out of range"));

@@ -24,7 +24,10 @@ struct Capacity {
   std::uint32_t max_azimuths = 400;
   std::uint32_t max_bins = 4096;             // per azimuth
   std::uint32_t max_points = 400 * 40;        // filtered points per scan
-  std::uint32_t max_surface_points = 8192;    // per scan (and per keyframe)
+  // Per scan (and per keyframe; the registration sizes its buffers by it times the window).
+  // The most any scan gave: 364 (the accuracy suite, cfeard), 487 (cfear-3, k = 40), 229 / 338
+  // on the real Oxford sample. A scan with more keeps its first 4096, in the order of its cells.
+  std::uint32_t max_surface_points = 4096;
 };
 
 // FMCW Doppler factor f_start / (df/dt) of the Navtech sensors the presets know, as published
@@ -75,7 +78,13 @@ struct RegistrationParams {
   Cost cost = Cost::P2D;
   Loss loss = Loss::Cauchy;
   double loss_scale = 0.316;               // Huber delta / Cauchy c
-  double association_radius_m = 3.0;       // doubled on the first outer pass
+  double association_radius_m = 3.0;
+  // The first outer pass from a prediction associates within twice the radius (the published
+  // presets, as their figures were established). Off by default: the constant-velocity
+  // prediction is well within the radius, and without the wider pass the tuning half is as
+  // accurate at less CPU (docs/accuracy.md, "A ninth round"). With no velocity the start
+  // search still aligns from starts 2.5 m apart.
+  bool widen_first_pass = false;
   double normal_agreement_deg = 30.0;      // max angle between associated normals
   Weighting weighting = Weighting::Similarity;
   Solver solver = Solver::LevenbergMarquardt;
@@ -107,7 +116,7 @@ struct RegistrationParams {
 };
 
 struct KeyframeParams {
-  std::uint32_t window = 7;                // s: keyframes registered against jointly
+  std::uint32_t window = 8;                // s: keyframes registered against jointly
   double translation_m = 1.5;
   double rotation_deg = 5.0;
 };

@@ -51,10 +51,11 @@ class Registration {
   // min_information_eigenvalue is the data's alone, so degeneracy stays visible; the
   // covariance includes the prior.
   //
-  // `kind` says what `guess` is: a prediction (the first pass associates within twice the
-  // radius, so that a prediction off by more than the radius still finds its partners), or the
-  // solution for the same scan before its points were moved by a few centimetres (a refinement
-  // of the de-skew: already within the radius, so every pass uses the radius itself).
+  // `kind` says what `guess` is: a prediction (with `widen_first_pass`, the published presets',
+  // the first pass associates within twice the radius, so that a prediction off by more than
+  // the radius still finds its partners), or the solution for the same scan before its points
+  // were moved by a few centimetres (a refinement of the de-skew: already within the radius, so
+  // every pass uses the radius itself).
   enum class Guess { Prediction, NearSolution };
   RegistrationOutcome align(std::span<const SurfacePoint> source, const SE2& guess,
                             const RegistrationParams& params, const SE2* prior = nullptr,
