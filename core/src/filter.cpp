@@ -25,31 +25,51 @@ struct Vec16<std::uint16_t> {
 // Bins at or above `threshold` in row[first, last), appended to `out` in ascending order.
 // 16 bytes are compared at once (GCC/Clang vector extensions: SSE2 on x86-64, NEON on
 // aarch64); a lane that passes sets the top bit of its lane in the mask words, which are
-// walked with count-trailing-zeros. Real scans have ~60 such bins in ~3700.
+// walked with count-trailing-zeros. Real scans have ~60 such bins in ~3700, so most 64-byte
+// blocks hold none: four vectors are compared and tested together, and only a block with a
+// passing lane is walked vector by vector.
 template <typename Bin>
 std::uint32_t collect(const Bin* row, std::uint32_t first, std::uint32_t last, Bin threshold,
                       std::uint32_t* out) noexcept {
   using Vec = typename Vec16<Bin>::type;
+  using Mask = decltype(Vec{} >= Vec{});
   constexpr std::uint32_t kLanes = 16 / sizeof(Bin);
   constexpr std::uint32_t kLaneBits = 8 * sizeof(Bin);
+  constexpr std::uint32_t kBlock = 4;  // vectors per block
   constexpr std::uint64_t kTopBits = sizeof(Bin) == 1 ? 0x8080808080808080ULL : 0x8000800080008000ULL;
   Vec t{};
   for (std::uint32_t i = 0; i < kLanes; ++i) t[i] = threshold;
   std::uint32_t n = 0;
-  std::uint32_t j = first;
-  for (; j + kLanes <= last; j += kLanes) {
-    Vec v;
-    std::memcpy(&v, row + j, sizeof v);
-    const auto pass = v >= t;  // all ones in a passing lane
+  const auto walk = [&](const Mask& pass, std::uint32_t at) {
     std::uint64_t words[2];
     std::memcpy(words, &pass, sizeof words);
-    if ((words[0] | words[1]) == 0) continue;
     for (std::uint32_t w = 0; w < 2; ++w) {
       for (std::uint64_t m = words[w] & kTopBits; m != 0; m &= m - 1) {
-        out[n++] = j + w * (kLanes / 2) + static_cast<std::uint32_t>(std::countr_zero(m)) / kLaneBits;
+        out[n++] = at + w * (kLanes / 2) + static_cast<std::uint32_t>(std::countr_zero(m)) / kLaneBits;
       }
     }
+  };
+  const auto compare = [&](std::uint32_t at) {
+    Vec v;
+    std::memcpy(&v, row + at, sizeof v);
+    return v >= t;  // all ones in a passing lane
+  };
+  std::uint32_t j = first;
+  for (; j + kBlock * kLanes <= last; j += kBlock * kLanes) {
+    const Mask p0 = compare(j);
+    const Mask p1 = compare(j + kLanes);
+    const Mask p2 = compare(j + 2 * kLanes);
+    const Mask p3 = compare(j + 3 * kLanes);
+    const Mask any = (p0 | p1) | (p2 | p3);
+    std::uint64_t words[2];
+    std::memcpy(words, &any, sizeof words);
+    if ((words[0] | words[1]) == 0) continue;
+    walk(p0, j);
+    walk(p1, j + kLanes);
+    walk(p2, j + 2 * kLanes);
+    walk(p3, j + 3 * kLanes);
   }
+  for (; j + kLanes <= last; j += kLanes) walk(compare(j), j);
   for (; j < last; ++j) {
     if (row[j] >= threshold) out[n++] = j;
   }

@@ -182,46 +182,50 @@ TEST_CASE("filter equals a brute-force k-strongest selection on random rows", "[
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
     return static_cast<std::uint32_t>(state >> 33);
   };
-  for (const bool wide : {false, true}) {
-    for (int round = 0; round < 20; ++round) {
-      const std::uint32_t azimuths = 3;
-      const std::uint32_t bins = 37 + next() % 200;  // not a multiple of the vector width
-      Rows rows;
-      rows.bins8.resize(static_cast<std::size_t>(azimuths) * bins);
-      rows.bins16.resize(rows.bins8.size());
-      for (std::size_t i = 0; i < rows.bins8.size(); ++i) {
-        // Few distinct values, so ties are common.
-        const std::uint32_t v = next() % 4 == 0 ? 50 + 10 * (next() % 8) : next() % 40;
-        rows.bins8[i] = static_cast<std::uint8_t>(v);
-        rows.bins16[i] = static_cast<std::uint16_t>(wide ? v * 37 : v);
-      }
-      const PolarScanView view = rows.view(azimuths, bins, wide);
-      FilterParams p;
-      p.k = 1 + next() % 12;
-      p.z_min = (wide ? 37.0 : 1.0) * (40 + next() % 40);
-      p.min_range_m = static_cast<double>(next() % 10);
-      p.max_range_m = static_cast<double>(bins - next() % 10);
-      KStrongestFilter f(bins);
-      std::vector<PolarPoint> out(azimuths * bins);
-      const auto n = f.run(view, p, out);
-      const BinRange gate = gated_bins(view, p.min_range_m, p.max_range_m);
-      std::size_t expected_total = 0;
-      for (std::uint32_t a = 0; a < azimuths; ++a) {
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> cand;  // (value, bin)
-        for (std::uint32_t j = gate.first; j < gate.last; ++j) {
-          const std::uint32_t v = wide ? rows.bins16[a * bins + j] : rows.bins8[a * bins + j];
-          if (v >= std::ceil(p.z_min)) cand.emplace_back(v, j);
+  // Dense rows (a quarter of the bins strong) and sparse ones like real scans (one in 60, so
+  // most 64-byte blocks hold none and a strong bin falls at every place in a block).
+  for (const std::uint32_t strong_one_in : {4U, 60U}) {
+    for (const bool wide : {false, true}) {
+      for (int round = 0; round < 20; ++round) {
+        const std::uint32_t azimuths = 3;
+        const std::uint32_t bins = 37 + next() % (strong_one_in == 4 ? 200 : 700);  // not a multiple of the vector width
+        Rows rows;
+        rows.bins8.resize(static_cast<std::size_t>(azimuths) * bins);
+        rows.bins16.resize(rows.bins8.size());
+        for (std::size_t i = 0; i < rows.bins8.size(); ++i) {
+          // Few distinct values, so ties are common.
+          const std::uint32_t v = next() % strong_one_in == 0 ? 50 + 10 * (next() % 8) : next() % 40;
+          rows.bins8[i] = static_cast<std::uint8_t>(v);
+          rows.bins16[i] = static_cast<std::uint16_t>(wide ? v * 37 : v);
         }
-        std::stable_sort(cand.begin(), cand.end(), [](const auto& l, const auto& r) { return l.first > r.first; });
-        if (cand.size() > p.k) cand.resize(p.k);
-        std::vector<std::uint32_t> expected;
-        for (const auto& c : cand) expected.push_back(c.second);
-        std::sort(expected.begin(), expected.end());
-        INFO("wide " << wide << " round " << round << " azimuth " << a << " k " << p.k << " z_min " << p.z_min);
-        CHECK(bins_of({out.data(), n}, a) == expected);
-        expected_total += expected.size();
+        const PolarScanView view = rows.view(azimuths, bins, wide);
+        FilterParams p;
+        p.k = 1 + next() % 12;
+        p.z_min = (wide ? 37.0 : 1.0) * (40 + next() % 40);
+        p.min_range_m = static_cast<double>(next() % 10);
+        p.max_range_m = static_cast<double>(bins - next() % 10);
+        KStrongestFilter f(bins);
+        std::vector<PolarPoint> out(azimuths * bins);
+        const auto n = f.run(view, p, out);
+        const BinRange gate = gated_bins(view, p.min_range_m, p.max_range_m);
+        std::size_t expected_total = 0;
+        for (std::uint32_t a = 0; a < azimuths; ++a) {
+          std::vector<std::pair<std::uint32_t, std::uint32_t>> cand;  // (value, bin)
+          for (std::uint32_t j = gate.first; j < gate.last; ++j) {
+            const std::uint32_t v = wide ? rows.bins16[a * bins + j] : rows.bins8[a * bins + j];
+            if (v >= std::ceil(p.z_min)) cand.emplace_back(v, j);
+          }
+          std::stable_sort(cand.begin(), cand.end(), [](const auto& l, const auto& r) { return l.first > r.first; });
+          if (cand.size() > p.k) cand.resize(p.k);
+          std::vector<std::uint32_t> expected;
+          for (const auto& c : cand) expected.push_back(c.second);
+          std::sort(expected.begin(), expected.end());
+          INFO("wide " << wide << " round " << round << " azimuth " << a << " k " << p.k << " z_min " << p.z_min);
+          CHECK(bins_of({out.data(), n}, a) == expected);
+          expected_total += expected.size();
+        }
+        CHECK(n == expected_total);
       }
-      CHECK(n == expected_total);
     }
   }
 }
