@@ -32,7 +32,7 @@ Registration::Registration(std::uint32_t max_source_points, std::uint32_t window
                            std::uint32_t max_surface_points)
     : grid_(window * max_surface_points, window * max_surface_points),
       omega_(static_cast<std::size_t>(window) * max_surface_points),
-      slot_of_(static_cast<std::size_t>(window) * max_surface_points),
+      candidates_(static_cast<std::size_t>(window) * max_surface_points),
       max_correspondences_(static_cast<std::size_t>(max_source_points) * window),
       terms_(static_cast<std::size_t>(max_source_points) * window / kLanes + 1) {}
 
@@ -58,18 +58,24 @@ void Registration::set_target(const KeyframeWindow& keyframes, const Registratio
       const Eigen::Matrix2d omega =
           target_information(params.cost, t, params.p2d_regularization, params.line_condition);
       omega_[base + i] = {omega(0, 0), omega(0, 1), omega(1, 1)};
-      slot_of_[base + i] = static_cast<std::uint8_t>(slot);
       grid_.insert(base + i, t.mean);
     }
   }
   grid_.build();
+  const auto grouped = grid_.grouped();
+  for (std::size_t k = 0; k < grouped.size(); ++k) {
+    const std::uint32_t i = grouped[k];
+    const SurfacePoint& t = all[i];
+    candidates_[k] = {t.mean.x(), t.mean.y(), t.normal.x(), t.normal.y(), i, i / capacity};
+  }
 }
 
 std::uint32_t Registration::associate(std::span<const SurfacePoint> source, const SE2& pose, double radius,
                                       const RegistrationParams& params) noexcept {
   correspondence_count_ = 0;
-  // The grid, Omega and slots describe the window as it was at set_target(); the points are read
-  // from the window itself, so a window changed since then has no partners until set_target().
+  // The grid, the candidates and Omega describe the window as it was at set_target(), and the
+  // terms read the window's points, so a window changed since then has no partners until
+  // set_target().
   if (keyframes_ == nullptr || keyframes_->empty() || keyframes_->version() != target_version_) return 0;
   const std::uint32_t slots = std::min(keyframes_->slots(), kMaxKeyframeWindow);
   const double cos_limit = std::cos(params.normal_agreement_deg * std::numbers::pi / 180.0);
@@ -84,13 +90,16 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
     const Eigen::Vector2d n = rot * source[s].normal;
     std::fill_n(best_d2.begin(), slots, r2);
     std::fill_n(best.begin(), slots, SpatialGrid::kNone);
-    grid_.for_each_near(q, radius, [&](std::uint32_t i) {
-      const SurfacePoint& t = all[i];
-      const double d2 = (t.mean - q).squaredNorm();
-      const std::uint8_t slot = slot_of_[i];
-      if (d2 < best_d2[slot] && n.dot(t.normal) > cos_limit) {
-        best_d2[slot] = d2;
-        best[slot] = i;
+    grid_.for_each_near_run(q, radius, [&](std::uint32_t first, std::uint32_t last) {
+      for (std::uint32_t k = first; k < last; ++k) {
+        const Candidate& t = candidates_[k];
+        const double dx = t.x - q.x();
+        const double dy = t.y - q.y();
+        const double d2 = dx * dx + dy * dy;
+        if (d2 < best_d2[t.slot] && n.x() * t.nx + n.y() * t.ny > cos_limit) {
+          best_d2[t.slot] = d2;
+          best[t.slot] = t.index;
+        }
       }
     });
     for (std::uint32_t k = 0; k < slots; ++k) {

@@ -36,7 +36,25 @@ TEST_CASE("grid radius queries match brute force, across rebuilds", "[grid]") {
       }
       std::sort(found.begin(), found.end());
       CHECK(found == brute);
+      // The same query as runs of the grouped order (what the registration reads its packed
+      // candidates by) finds the same points.
+      std::vector<std::uint32_t> by_run;
+      const auto grouped = grid.grouped();
+      grid.for_each_near_run(c, r, [&](std::uint32_t first, std::uint32_t last) {
+        REQUIRE(first <= last);
+        REQUIRE(last <= grouped.size());
+        for (std::uint32_t k = first; k < last; ++k) {
+          if ((pts[grouped[k]] - c).norm() <= r) by_run.push_back(grouped[k]);
+        }
+      });
+      std::sort(by_run.begin(), by_run.end());
+      CHECK(by_run == brute);
     }
+    // The grouped order holds every inserted index once.
+    std::vector<std::uint32_t> all(grid.grouped().begin(), grid.grouped().end());
+    std::sort(all.begin(), all.end());
+    CHECK(all.size() == pts.size());
+    CHECK(std::adjacent_find(all.begin(), all.end()) == all.end());
   }
 }
 
@@ -62,7 +80,9 @@ TEST_CASE("grid refuses indices and cells beyond its capacity", "[grid]") {
   grid.for_each_near({0.5, 0.5}, 1.0, [&](std::uint32_t) { ++visited; });
   CHECK(visited == 0);
   CHECK(grid.cell_points(0).empty());
+  CHECK(grid.grouped().empty());
   grid.build();
+  CHECK(grid.grouped().size() == 1);
   grid.for_each_near({0.5, 0.5}, 1.0, [&](std::uint32_t) { ++visited; });
   CHECK(visited == 1);
   CHECK(grid.cell_points(0).size() == 1);

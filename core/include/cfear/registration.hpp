@@ -137,9 +137,17 @@ class Registration {
   double target_line_condition_ = -1.0;
   double grid_cell_ = 0.0;
   SpatialGrid grid_;
-  // Per keyframe point (index as in KeyframeWindow::all_points()): its Omega and its slot.
+  // Per keyframe point (index as in KeyframeWindow::all_points()): its Omega.
   std::vector<Omega> omega_;
-  std::vector<std::uint8_t> slot_of_;
+  // What the association tests of each keyframe point, in the grid's grouped order, so that a
+  // query reads its cells' candidates contiguously instead of gathering them from the window.
+  struct Candidate {
+    double x, y;    // mean
+    double nx, ny;  // normal
+    std::uint32_t index;  // in KeyframeWindow::all_points()
+    std::uint32_t slot;
+  };
+  std::vector<Candidate> candidates_;
   std::size_t max_correspondences_ = 0;
   std::vector<TermPair> terms_;   // the same correspondences, as the solver reads them
   std::uint32_t correspondence_count_ = 0;

@@ -42,6 +42,15 @@ class SpatialGrid {
 
   template <typename Visit>  // Visit: void(std::uint32_t index)
   void for_each_near(const Eigen::Vector2d& p, double radius, Visit&& visit) const noexcept {
+    for_each_near_run(p, radius, [&](std::uint32_t first, std::uint32_t last) {
+      for (std::uint32_t k = first; k < last; ++k) visit(order_[k]);
+    });
+  }
+  // The same cells as runs of positions in the grouped order, visit(first, last) per cell:
+  // position k holds index grouped()[k]. A caller that keeps its own data in that order
+  // reads it contiguously.
+  template <typename Visit>  // Visit: void(std::uint32_t first, std::uint32_t last)
+  void for_each_near_run(const Eigen::Vector2d& p, double radius, Visit&& visit) const noexcept {
     if (!built_) return;
     const std::int64_t x0 = coord(p.x() - radius);
     const std::int64_t x1 = coord(p.x() + radius);
@@ -52,11 +61,13 @@ class SpatialGrid {
         const std::uint32_t slot = find(key(cx, cy));
         if (slot == kNone) continue;
         const std::uint32_t c = ordinal_[slot];
-        const std::uint32_t* it = order_.data() + start_[c];
-        const std::uint32_t* end = order_.data() + start_[c + 1];
-        for (; it != end; ++it) visit(*it);
+        visit(start_[c], start_[c + 1]);
       }
     }
+  }
+  // Every inserted index, grouped by cell (empty until build()).
+  std::span<const std::uint32_t> grouped() const noexcept {
+    return built_ ? std::span<const std::uint32_t>(order_.data(), inserted_count_) : std::span<const std::uint32_t>{};
   }
 
  private:
