@@ -71,7 +71,10 @@ bool fit_surface_point(std::span<const Point2> points, std::span<const std::uint
 }
 
 SurfacePointExtractor::SurfacePointExtractor(std::uint32_t max_points, std::uint32_t max_surface_points)
-    : leaf_grid_(max_points, max_points), search_grid_(max_points, max_points), neighbours_(max_points) {
+    : leaf_grid_(max_points, max_points),
+      search_grid_(max_points, max_points),
+      grouped_(max_points),
+      neighbours_(max_points) {
   (void)max_surface_points;
 }
 
@@ -83,6 +86,8 @@ std::uint32_t SurfacePointExtractor::run(std::span<const Point2> points, const S
   search_grid_.clear(r);
   for (std::uint32_t i = 0; i < n; ++i) search_grid_.insert(i, {points[i].x, points[i].y});
   search_grid_.build();
+  const auto order = search_grid_.grouped();
+  for (std::size_t k = 0; k < order.size(); ++k) grouped_[k] = points[order[k]];
   const bool same_grid = leaf == r;
   if (!same_grid) {
     leaf_grid_.clear(leaf);
@@ -101,12 +106,14 @@ std::uint32_t SurfacePointExtractor::run(std::span<const Point2> points, const S
     for (const std::uint32_t i : in_cell) centre += Eigen::Vector2d(points[i].x, points[i].y);
     centre /= static_cast<double>(in_cell.size());
     std::uint32_t m = 0;
-    search_grid_.for_each_near(centre, r, [&](std::uint32_t i) {
-      const double dx = points[i].x - centre.x();
-      const double dy = points[i].y - centre.y();
-      if (dx * dx + dy * dy <= r2) neighbours_[m++] = i;
+    search_grid_.for_each_near_run(centre, r, [&](std::uint32_t first, std::uint32_t last) {
+      for (std::uint32_t k = first; k < last; ++k) {
+        const double dx = grouped_[k].x - centre.x();
+        const double dy = grouped_[k].y - centre.y();
+        if (dx * dx + dy * dy <= r2) neighbours_[m++] = k;
+      }
     });
-    if (fit_surface_point(points, {neighbours_.data(), m}, params, weight_offset, out[produced])) ++produced;
+    if (fit_surface_point(grouped_, {neighbours_.data(), m}, params, weight_offset, out[produced])) ++produced;
   }
   return produced;
 }

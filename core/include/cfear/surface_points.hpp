@@ -49,7 +49,8 @@ class SurfacePointExtractor {
  private:
   SpatialGrid leaf_grid_;    // cell r/f: one candidate centre per occupied cell
   SpatialGrid search_grid_;  // cell r: radius-r neighbourhoods
-  std::vector<std::uint32_t> neighbours_;
+  std::vector<Point2> grouped_;  // the points in search_grid_'s grouped order, read contiguously
+  std::vector<std::uint32_t> neighbours_;  // positions in grouped_
 };
 
 }  // namespace cfear
