@@ -151,10 +151,14 @@ template <typename Bin>
 void KStrongestFilter::select_cut(const Bin* row, const std::uint32_t* cand, std::uint32_t n, std::uint32_t k,
                                   Bin& cut, std::uint32_t& at_cut) noexcept {
   if constexpr (sizeof(Bin) == 1) {
-    // 8-bit: a histogram of the candidates' intensities, walked down from 255.
-    for (std::uint32_t c = 0; c < n; ++c) ++histogram_[row[cand[c]]];
+    // 8-bit: a histogram of the candidates' intensities, walked down from the strongest.
+    std::uint32_t v = 0;
+    for (std::uint32_t c = 0; c < n; ++c) {
+      const Bin value = row[cand[c]];
+      ++histogram_[value];
+      v = std::max<std::uint32_t>(v, value);
+    }
     std::uint32_t above = 0;
-    std::uint32_t v = 255;
     while (above + histogram_[v] < k) above += histogram_[v--];
     cut = static_cast<Bin>(v);
     at_cut = k - above;
