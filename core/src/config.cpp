@@ -296,13 +296,13 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.function_tolerance = 1.0e-4;
     c.motion.refine_moves_points = true;
     // Ours, chosen on the accuracy suite's tuning half (docs/accuracy.md): CFEAR-3's front
-    // end (r = 3 m, intensity-weighted surfaces) with k = 20 (half the cost of k = 40) and 8
+    // end (r = 3 m, intensity-weighted surfaces) with k = 20 (half the cost of k = 40) and 11
     // keyframes (each scan's heading measured against more of the recent past; paid for by
     // the two-lane residual loop, a refinement pass that starts from its solution, a pass
-    // that stops once a step gains less than 1e-4 of the cost, and a first pass at the
-    // nominal radius); a point-to-distribution cost, (0.01 I + Sigma)^-1 per target: a wall
-    // piece is measured across and barely along itself, a post in both directions, with no
-    // threshold deciding which is which; a redescending (Cauchy) loss at 0.32 (in the P2D
+    // that stops once a step gains less than 1e-4 of the cost, a first pass at the nominal
+    // radius, and candidates read contiguously in the grid's order); a point-to-distribution
+    // cost, (0.01 I + Sigma)^-1 per target: a wall piece is measured across and barely along
+    // itself, a post in both directions, with no threshold deciding which is which; a redescending (Cauchy) loss at 0.32 (in the P2D
     // residual's units), which discounts moving vehicles; a 3 m association radius, so the
     // first pass still finds partners at the onset of a 40 deg/s turn without being widened;
     // and the constant-velocity prior at 10 with the lock at 20, which hold what little
@@ -320,7 +320,7 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.lock_information = 20.0;
     c.registration.degenerate_eigenvalue = 10.0;
     c.registration.widen_first_pass = false;
-    c.keyframes.window = 8;
+    c.keyframes.window = 11;
     c.surface.resolution_m = 3.0;
     c.filter.k = 20;
     c.surface.intensity_weighting = true;
