@@ -302,14 +302,14 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     // that stops once a step gains less than 1e-4 of the cost, a first pass at the nominal
     // radius, and candidates read contiguously in the grid's order); a point-to-distribution
     // cost, (0.01 I + Sigma)^-1 per target: a wall piece is measured across and barely along
-    // itself, a post in both directions, with no threshold deciding which is which; a redescending (Cauchy) loss at 0.32 (in the P2D
-    // residual's units), which discounts moving vehicles; a 3 m association radius, so the
-    // first pass still finds partners at the onset of a 40 deg/s turn without being widened;
-    // and the constant-velocity prior at 10 with the lock at 20, which hold what little
-    // along-track information a featureless corridor's walls give at the prediction instead
-    // of letting the sensor-attached wall pattern pull it toward standing still. (The same
-    // estimator as P2D with Sigma inflated tenfold at regularisation 0.1, Cauchy 0.1, prior 1
-    // and lock 2: the cost scaled by 10.)
+    // itself, a post in both directions, with no threshold deciding which is which; a
+    // redescending (Cauchy) loss at 0.32 (in the P2D residual's units), which discounts moving
+    // vehicles; a 3 m association radius, so the first pass still finds partners at the onset
+    // of a 40 deg/s turn without being widened; and the constant-velocity prior at 10 with the
+    // lock at 20, which hold what little along-track information a featureless corridor's
+    // walls give at the prediction instead of letting the sensor-attached wall pattern pull it
+    // toward standing still. (The same estimator as P2D with Sigma inflated tenfold at
+    // regularisation 0.1, Cauchy 0.1, prior 1 and lock 2: the cost scaled by 10.)
     c.sensor.doppler_s = sensor_doppler_s(sensor);  // 0 for a sensor it does not know
     c.registration.cost = Cost::P2D;
     c.registration.p2d_regularization = 0.01;
