@@ -31,8 +31,8 @@ void Registration::set_term(std::uint32_t k, const Eigen::Vector2d& p, const Eig
 Registration::Registration(std::uint32_t max_source_points, std::uint32_t window,
                            std::uint32_t max_surface_points)
     : grid_(window * max_surface_points, window * max_surface_points),
-      omega_(static_cast<std::size_t>(window) * max_surface_points),
       candidates_(static_cast<std::size_t>(window) * max_surface_points),
+      omega_(static_cast<std::size_t>(window) * max_surface_points),
       max_correspondences_(static_cast<std::size_t>(max_source_points) * window),
       terms_(static_cast<std::size_t>(max_source_points) * window / kLanes + 1) {}
 
@@ -53,20 +53,18 @@ void Registration::set_target(const KeyframeWindow& keyframes, const Registratio
   const std::uint32_t capacity = keyframes.slot_capacity();
   for (std::uint32_t slot = 0; slot < keyframes.slots(); ++slot) {
     const std::uint32_t base = slot * capacity;
-    for (std::uint32_t i = 0; i < keyframes.slot_count(slot); ++i) {
-      const SurfacePoint& t = all[base + i];
-      const Eigen::Matrix2d omega =
-          target_information(params.cost, t, params.p2d_regularization, params.line_condition);
-      omega_[base + i] = {omega(0, 0), omega(0, 1), omega(1, 1)};
-      grid_.insert(base + i, t.mean);
-    }
+    for (std::uint32_t i = 0; i < keyframes.slot_count(slot); ++i) grid_.insert(base + i, all[base + i].mean);
   }
   grid_.build();
+  // One table per target, in the grid's grouped order: what the association tests, and Omega.
   const auto grouped = grid_.grouped();
   for (std::size_t k = 0; k < grouped.size(); ++k) {
     const std::uint32_t i = grouped[k];
     const SurfacePoint& t = all[i];
     candidates_[k] = {t.mean.x(), t.mean.y(), t.normal.x(), t.normal.y(), i, i / capacity};
+    const Eigen::Matrix2d omega =
+        target_information(params.cost, t, params.p2d_regularization, params.line_condition);
+    omega_[k] = {omega(0, 0), omega(0, 1), omega(1, 1)};
   }
 }
 
@@ -98,13 +96,13 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
         const double d2 = dx * dx + dy * dy;
         if (d2 < best_d2[t.slot] && n.x() * t.nx + n.y() * t.ny > cos_limit) {
           best_d2[t.slot] = d2;
-          best[t.slot] = t.index;
+          best[t.slot] = k;
         }
       }
     });
     for (std::uint32_t k = 0; k < slots; ++k) {
       if (best[k] == SpatialGrid::kNone || correspondence_count_ == capacity) continue;
-      const SurfacePoint& t = all[best[k]];
+      const SurfacePoint& t = all[candidates_[best[k]].index];
       const double w = correspondence_weight(params.weighting, source[s].count, t.count, source[s].planarity,
                                              t.planarity, n.dot(t.normal));
       const Omega& o = omega_[best[k]];

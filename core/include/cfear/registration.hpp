@@ -98,8 +98,8 @@ class Registration {
   };
   void set_term(std::uint32_t k, const Eigen::Vector2d& p, const Eigen::Vector2d& mu, double o00, double o01,
                 double o11, double weight) noexcept;
-  // A target's information Omega (symmetric), per keyframe point; the rest of a target is
-  // read from the keyframe window itself.
+  // A target's information Omega (symmetric); the rest of a target's term (mean, count,
+  // planarity) is read from the keyframe window itself.
   struct Omega {
     double o00, o01, o11;
   };
@@ -137,10 +137,9 @@ class Registration {
   double target_line_condition_ = -1.0;
   double grid_cell_ = 0.0;
   SpatialGrid grid_;
-  // Per keyframe point (index as in KeyframeWindow::all_points()): its Omega.
-  std::vector<Omega> omega_;
-  // What the association tests of each keyframe point, in the grid's grouped order, so that a
-  // query reads its cells' candidates contiguously instead of gathering them from the window.
+  // Per keyframe point, in the grid's grouped order (so that a query reads its cells'
+  // candidates contiguously instead of gathering them from the window's slots): what the
+  // association tests, and its Omega.
   struct Candidate {
     double x, y;    // mean
     double nx, ny;  // normal
@@ -148,6 +147,7 @@ class Registration {
     std::uint32_t slot;
   };
   std::vector<Candidate> candidates_;
+  std::vector<Omega> omega_;
   std::size_t max_correspondences_ = 0;
   std::vector<TermPair> terms_;   // the same correspondences, as the solver reads them
   std::uint32_t correspondence_count_ = 0;
