@@ -296,7 +296,7 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.function_tolerance = 1.0e-4;
     c.motion.refine_moves_points = true;
     // Ours, chosen on the accuracy suite's tuning half (docs/accuracy.md): CFEAR-3's front
-    // end (r = 3 m, intensity-weighted surfaces) with k = 20 (half the cost of k = 40) and 11
+    // end (r = 3 m, intensity-weighted surfaces) with k = 20 (half the cost of k = 40) and 10
     // keyframes (each scan's heading measured against more of the recent past; paid for by
     // the two-lane residual loop, a refinement pass that starts from its solution, a pass
     // that stops once a step gains less than 1e-4 of the cost, a first pass at the nominal
@@ -320,7 +320,7 @@ std::optional<Config> preset(std::string_view name, std::string_view sensor) {
     c.registration.lock_information = 20.0;
     c.registration.degenerate_eigenvalue = 10.0;
     c.registration.widen_first_pass = false;
-    c.keyframes.window = 11;
+    c.keyframes.window = 10;
     c.surface.resolution_m = 3.0;
     c.filter.k = 20;
     c.surface.intensity_weighting = true;

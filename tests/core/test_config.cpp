@@ -58,7 +58,7 @@ TEST_CASE("presets equal the published configurations", "[config]") {
   CHECK_FALSE(validate(Config{}));
 }
 
-TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 11 keyframes, the P2D cost, Cauchy, 3 m radius not widened on the first pass, the prior and lock, the Doppler correction, and the speed work's shortcuts; the default", "[config]") {
+TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 10 keyframes, the P2D cost, Cauchy, 3 m radius not widened on the first pass, the prior and lock, the Doppler correction, and the speed work's shortcuts; the default", "[config]") {
   const auto ours = preset("cfeard");
   const auto c3 = preset("cfear-3");
   REQUIRE(ours);
@@ -73,7 +73,7 @@ TEST_CASE("the cfeard preset is CFEAR-3's front end with k = 20, 11 keyframes, t
   CHECK(ours->registration.prior_weight == 10.0);
   CHECK(ours->registration.lock_information == 20.0);
   CHECK(ours->filter.k == 20);
-  CHECK(ours->keyframes.window == 11);
+  CHECK(ours->keyframes.window == 10);
   CHECK_FALSE(ours->registration.widen_first_pass);
   CHECK(c3->registration.widen_first_pass);  // as the published presets' figures were established
   CHECK(c3->keyframes.window == 4);

@@ -116,7 +116,7 @@ struct RegistrationParams {
 };
 
 struct KeyframeParams {
-  std::uint32_t window = 11;               // s: keyframes registered against jointly
+  std::uint32_t window = 10;               // s: keyframes registered against jointly
   double translation_m = 1.5;
   double rotation_deg = 5.0;
 };
