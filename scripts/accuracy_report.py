@@ -35,7 +35,10 @@ def load(out):
     try:
         s = json.load(open(os.path.join(out, "eval.json")))["sequences"][0]
         res.update(rpe=s["rpe"]["mean_translation_m"], rpe_deg=s["rpe"]["mean_rotation_deg"], length=s["length_m"],
-                   path_err=s.get("distance_error_pct"), ok=True)
+                   path_err=s.get("distance_error_pct"))
+        # The first pair (the registration made before any velocity was known) and the rest.
+        res.update(first=s["rpe"]["first_translation_m"], first_deg=s["rpe"]["first_rotation_deg"],
+                   later=s["rpe"]["later_mean_translation_m"], later_deg=s["rpe"]["later_mean_rotation_deg"], ok=True)
         if s.get("kitti"):
             res.update(trans=s["kitti"]["translation_pct"], rot=s["kitti"]["rotation_deg_per_100m"])
     except (OSError, KeyError, ValueError, IndexError, TypeError) as e:
@@ -116,6 +119,22 @@ def suite_tables(args, sequences):
                          + (f" (worse on: {', '.join(worse)})" if worse else "") +
                          f"; sequences above 1.0 %: {sum(r['trans'] > 1.0 for r in ok)}; lost: "
                          f"{sum(res[(default, n)]['lost'] for n in names if res[(default, n)])}.")
+        # Issue 11, item 4: the first registration, made without a velocity, against the later ones.
+        lines.append(f"\n{half.capitalize()} half, the first registration (made before any velocity is known) "
+                     "against the later pairs of the same runs, per-pair error over the sequences:\n")
+        lines.append("| preset | first pair cm, mean / median | later pairs cm, mean / median | first / later (means) | first pair deg | later pairs deg |")
+        lines.append("|---|---|---|---|---|---|")
+        for p in presets:
+            ok = [res[(p, n)] for n in names if res[(p, n)] and res[(p, n)]["ok"]]
+            if not ok:
+                continue
+            first = [100 * r["first"] for r in ok]
+            later = [100 * r["later"] for r in ok]
+            lines.append(f"| {p} | {statistics.fmean(first):.2f} / {statistics.median(first):.2f} | "
+                         f"{statistics.fmean(later):.2f} / {statistics.median(later):.2f} | "
+                         f"{statistics.fmean(first) / statistics.fmean(later):.2f} | "
+                         f"{statistics.fmean(r['first_deg'] for r in ok):.3f} | "
+                         f"{statistics.fmean(r['later_deg'] for r in ok):.3f} |")
     # Every sequence, for the record.
     lines.append("\n### Every sequence (translation % / rotation deg/100 m)\n")
     lines.append("| sequence | half | km | scans | " + " | ".join(presets) + " |")
@@ -146,13 +165,15 @@ def real_tables(args):
     lines.append("Oxford Radar RobotCar sample (11 consecutive CTS350-X scans, 10 pairs, 19.4 m; reference: the "
                  "dataset's own radar odometry). Per-pair error = RPE over consecutive scans; distance error = "
                  "estimated path length against the reference's, end to end.\n")
-    lines.append("| preset | per-pair translation cm | per-pair yaw deg | distance error % | median ms | status |")
-    lines.append("|---|---|---|---|---|---|")
+    lines.append("| preset | per-pair translation cm | first pair cm | later pairs cm | per-pair yaw deg | distance error % | median ms | status |")
+    lines.append("|---|---|---|---|---|---|---|---|")
     for p in presets:
         r = ox[p]
         if r is None:
             continue
-        lines.append(f"| {p} | {num(100 * r['rpe'] if r.get('ok') else None, 2)} | {num(r.get('rpe_deg'), 3)} | "
+        ok = r.get("ok")
+        lines.append(f"| {p} | {num(100 * r['rpe'] if ok else None, 2)} | {num(100 * r['first'] if ok else None, 2)} | "
+                     f"{num(100 * r['later'] if ok else None, 2)} | {num(r.get('rpe_deg'), 3)} | "
                      f"{num(r.get('path_err'), 2)} | {num(r['median_ms'])} | "
                      f"{'ok' if r['ok'] else 'failed: ' + r.get('error', '')} |")
     rerendered = {p: [load(os.path.join(args.results, p, f"real-rerendered-{s}")) for s in RERENDERED_SOURCES]

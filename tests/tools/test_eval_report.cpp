@@ -38,8 +38,9 @@ TEST_CASE("report table and JSON carry both KITTI summaries, RPE and ATE") {
   CHECK_THAT(json, Contains("\"kitti_pooled\": {\"segments\": ") && Contains("\"kitti_sequence_mean\"") &&
                        Contains("\"rpe\"") && Contains("\"ate\": {\"alignment\": \"se2\"") &&
                        Contains("\"length_m\": 100, \"segments\"") && Contains("\"median_translation_m\"") &&
-                       Contains("\"max_rotation_deg\"") && Contains("\"distance_error_pct\": 2,"));
-  CHECK_THAT(table, Contains("dist_%") && Contains("per-pair (RPE)") && Contains("median_m"));
+                       Contains("\"max_rotation_deg\"") && Contains("\"first_translation_m\"") &&
+                       Contains("\"later_mean_translation_m\"") && Contains("\"distance_error_pct\": 2,"));
+  CHECK_THAT(table, Contains("dist_%") && Contains("per-pair (RPE)") && Contains("median_m") && Contains("first_m"));
   CHECK(report.sequences[0].distance_error_pct == Approx(1.0).margin(1e-3));  // the circle driven 1 % faster
   CHECK(report.sequences[1].est_length_m == Approx(399 * 1.02));
   // Balanced braces and brackets: a cheap well-formedness check.

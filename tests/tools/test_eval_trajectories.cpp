@@ -115,6 +115,22 @@ TEST_CASE("relative pose error over consecutive frames") {
   const auto rpe = eval::relative_pose_error(gt.poses, est.poses);
   CHECK(rpe.pairs == 100);
   CHECK(rpe.mean_translation_m == Approx(0.05));
+  CHECK(rpe.first_translation_m == Approx(0.05));
+  CHECK(rpe.later_mean_translation_m == Approx(0.05));
+
+  SECTION("the first pair apart from the later ones") {
+    // Only the first step is off (1.3 m for 1 m): the first pair carries all of the error.
+    auto first_off = gt;
+    for (std::size_t i = 1; i < first_off.poses.size(); ++i) first_off.poses[i].translation().x() += 0.3;
+    const auto e = eval::relative_pose_error(gt.poses, first_off.poses);
+    CHECK(e.first_translation_m == Approx(0.3));
+    CHECK(e.later_mean_translation_m == Approx(0.0).margin(1e-12));
+    CHECK(e.mean_translation_m == Approx(0.3 / 100));
+    const auto one = eval::relative_pose_error(std::vector(gt.poses.begin(), gt.poses.begin() + 2),
+                                               std::vector(first_off.poses.begin(), first_off.poses.begin() + 2));
+    CHECK(one.first_translation_m == Approx(0.3));
+    CHECK(one.later_mean_translation_m == 0.0);  // no later pair
+  }
   const auto turning = test::straight_line(101, 1.0, 1.0, [](std::size_t i) { return 0.01 * static_cast<double>(i); });
   CHECK(eval::relative_pose_error(gt.poses, turning.poses).mean_rotation_deg == Approx(0.01 * 180.0 / std::numbers::pi));
 
@@ -137,6 +153,10 @@ TEST_CASE("relative pose error over consecutive frames") {
     CHECK(e.max_translation_m == Approx(0.3));
     CHECK(e.max_rotation_deg == Approx(0.02 * 180.0 / std::numbers::pi));
     CHECK(e.median_rotation_deg == Approx(0.0).margin(1e-12));
+    // The first pair on its own (exact), the later four averaged without it.
+    CHECK(e.first_translation_m == Approx(0.0).margin(1e-12));
+    CHECK(e.later_mean_translation_m == Approx((0.1 + 0.0 + 0.3 + 0.2) / 4));
+    CHECK(e.later_mean_rotation_deg == Approx(0.02 * 180.0 / std::numbers::pi / 4));
     const auto even = eval::relative_pose_error(test::straight_line(5).poses, std::vector(uneven.poses.begin(), uneven.poses.begin() + 5));
     CHECK(even.median_translation_m == Approx(0.05));  // mean of 0.0 and 0.1
   }

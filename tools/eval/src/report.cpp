@@ -60,12 +60,13 @@ std::string format_report(const EvalReport& report) {
                   s.length_m, s.distance_error_pct, t.c_str(), r.c_str(), s.rpe.mean_translation_m,
                   s.rpe.mean_rotation_deg, s.ate.rmse_m);
   }
-  out += format("\n%-24s %7s %10s %10s %10s %10s %10s %10s %10s\n", "per-pair (RPE)", "pairs", "mean_m",
-                "median_m", "max_m", "mean_deg", "median_deg", "max_deg", "est_len_m");
+  out += format("\n%-24s %7s %10s %10s %10s %10s %10s %10s %10s %10s %10s\n", "per-pair (RPE)", "pairs", "mean_m",
+                "median_m", "max_m", "mean_deg", "median_deg", "max_deg", "first_m", "first_deg", "est_len_m");
   for (const auto& s : report.sequences)
-    out += format("%-24s %7zu %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f %10.2f\n", s.name.c_str(), s.rpe.pairs,
-                  s.rpe.mean_translation_m, s.rpe.median_translation_m, s.rpe.max_translation_m,
-                  s.rpe.mean_rotation_deg, s.rpe.median_rotation_deg, s.rpe.max_rotation_deg, s.est_length_m);
+    out += format("%-24s %7zu %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f %10.2f\n", s.name.c_str(),
+                  s.rpe.pairs, s.rpe.mean_translation_m, s.rpe.median_translation_m, s.rpe.max_translation_m,
+                  s.rpe.mean_rotation_deg, s.rpe.median_rotation_deg, s.rpe.max_rotation_deg,
+                  s.rpe.first_translation_m, s.rpe.first_rotation_deg, s.est_length_m);
   for (const auto& s : report.sequences) {
     if (!s.has_segments()) out += s.no_segment_message() + "\n";
     if (s.pairs.dropped > 0)
@@ -110,11 +111,14 @@ std::string report_json(const EvalReport& report) {
     const auto& e = s.rpe;
     out += format("     \"rpe\": {\"pairs\": %zu, \"mean_translation_m\": %s, \"median_translation_m\": %s, "
                   "\"max_translation_m\": %s, \"rmse_translation_m\": %s, \"mean_rotation_deg\": %s, "
-                  "\"median_rotation_deg\": %s, \"max_rotation_deg\": %s},\n",
+                  "\"median_rotation_deg\": %s, \"max_rotation_deg\": %s, \"first_translation_m\": %s, "
+                  "\"first_rotation_deg\": %s, \"later_mean_translation_m\": %s, \"later_mean_rotation_deg\": %s},\n",
                   e.pairs, json_number(e.mean_translation_m).c_str(), json_number(e.median_translation_m).c_str(),
                   json_number(e.max_translation_m).c_str(), json_number(e.rmse_translation_m).c_str(),
                   json_number(e.mean_rotation_deg).c_str(), json_number(e.median_rotation_deg).c_str(),
-                  json_number(e.max_rotation_deg).c_str());
+                  json_number(e.max_rotation_deg).c_str(), json_number(e.first_translation_m).c_str(),
+                  json_number(e.first_rotation_deg).c_str(), json_number(e.later_mean_translation_m).c_str(),
+                  json_number(e.later_mean_rotation_deg).c_str());
     out += format("     \"ate\": {\"alignment\": \"se2\", \"poses\": %zu, \"rmse_m\": %s, \"max_m\": %s}}",
                   s.ate.poses, json_number(s.ate.rmse_m).c_str(), json_number(s.ate.max_m).c_str());
   }

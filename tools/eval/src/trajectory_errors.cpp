@@ -56,6 +56,12 @@ RelativeError relative_pose_error(std::span<const Eigen::Isometry3d> gt, std::sp
   out.median_rotation_deg = median(r);
   out.max_translation_m = *std::max_element(t.begin(), t.end());
   out.max_rotation_deg = *std::max_element(r.begin(), r.end());
+  out.first_translation_m = t.front();
+  out.first_rotation_deg = r.front();
+  if (pairs.size() > 1) {
+    out.later_mean_translation_m = (out.mean_translation_m * n - t.front()) / (n - 1.0);
+    out.later_mean_rotation_deg = (out.mean_rotation_deg * n - r.front()) / (n - 1.0);
+  }
   return out;
 }
 

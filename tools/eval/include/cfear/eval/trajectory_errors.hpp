@@ -28,6 +28,12 @@ struct RelativeError {
   double mean_rotation_deg = 0.0;
   double median_rotation_deg = 0.0;
   double max_rotation_deg = 0.0;
+  // The first pair apart from the others: in a run's estimate it is the registration made
+  // before any velocity was known, which should be as accurate as the later ones.
+  double first_translation_m = 0.0;
+  double first_rotation_deg = 0.0;
+  double later_mean_translation_m = 0.0;  // pairs 2.. (0 with fewer than two pairs)
+  double later_mean_rotation_deg = 0.0;
 };
 
 RelativeError relative_pose_error(std::span<const Eigen::Isometry3d> gt, std::span<const Eigen::Isometry3d> est);
