@@ -27,6 +27,19 @@ std::size_t not_tracking(const test::DriveReport& rep) {
   return n;
 }
 
+// Two straight walls 11 m apart; poles only over the first 30 m (1.5 m in front of the walls),
+// so once they are out of range (87.6 m here) nothing constrains the along-track motion.
+synth::World featureless_corridor() {
+  synth::World corridor;
+  corridor.segments.push_back({Eigen::Vector2d(-100.0, 5.5), Eigen::Vector2d(400.0, 5.5), 90.0});
+  corridor.segments.push_back({Eigen::Vector2d(-100.0, -5.5), Eigen::Vector2d(400.0, -5.5), 90.0});
+  for (double x = 2.0; x <= 30.0; x += 7.0) {
+    corridor.poles.push_back({Eigen::Vector2d(x, 4.0), 0.2, 90.0});
+    corridor.poles.push_back({Eigen::Vector2d(x + 3.5, -4.0), 0.2, 90.0});
+  }
+  return corridor;
+}
+
 }  // namespace
 
 TEST_CASE("odometry tracks a drive with turns", "[odometry]") {
@@ -118,19 +131,12 @@ TEST_CASE("odometry reset keeps the pose continuous and re-initialises", "[odome
 }
 
 TEST_CASE("down a featureless corridor the motion prior dead-reckons along the track", "[odometry]") {
-  // Two straight walls 11 m apart; poles only over the first 30 m, so once they are out of
-  // range (87.6 m here) nothing constrains the along-track motion. 10 m/s, straight, 20 s.
-  synth::World corridor;
-  corridor.segments.push_back({Eigen::Vector2d(-100.0, 5.5), Eigen::Vector2d(400.0, 5.5), 90.0});
-  corridor.segments.push_back({Eigen::Vector2d(-100.0, -5.5), Eigen::Vector2d(400.0, -5.5), 90.0});
-  for (double x = 2.0; x <= 30.0; x += 7.0) {
-    corridor.poles.push_back({Eigen::Vector2d(x, 4.0), 0.2, 90.0});
-    corridor.poles.push_back({Eigen::Vector2d(x + 3.5, -4.0), 0.2, 90.0});
-  }
+  // 10 m/s, straight, 20 s.
+  const synth::World corridor = featureless_corridor();
   const synth::Trajectory traj({{20.0, 10.0, 0.0}});
   // A drive that is already moving at its first scan, on a sensor without the Doppler shift
   // (the estimator told so) and on one with it: what this guards. Starting from rest, the
-  // estimate still stands still here (open: docs/accuracy.md, "A seventh round").
+  // estimate still stands still here (open; the test after this one guards that it says so).
   synth::ScanSpec spec = test_spec();
   spec.doppler_s = 0.0;
   const auto drive = [&](const Config& config) { return test::run_drive(config, traj, corridor, spec, 80); };
@@ -174,4 +180,38 @@ TEST_CASE("down a featureless corridor the motion prior dead-reckons along the t
                                               << d.estimate.back().y - d.truth.back().y << " m, yaw "
                                               << d.final_yaw_error_deg << " deg");
   check_holds_track(d);
+}
+
+TEST_CASE("from rest down a featureless corridor the estimate says it is degraded", "[odometry]") {
+  // 1 s at rest, then 0 -> 10 m/s over 3 s. Nothing in these scans tells the along-track motion
+  // from standing still (the velocity is never trusted, so the prior and lock never act): every
+  // preset's estimate stays near the start (docs/accuracy.md, "An eleventh round"). What is
+  // guarded is that it says so: once the estimate is a metre off, no scan may be reported Ok.
+  const synth::World corridor = featureless_corridor();
+  const synth::Trajectory traj(synth::Trajectory::ramped({{1.0, 0.0, 0.0}, {19.0, 10.0, 0.0}}, 3.0));
+  synth::ScanSpec spec = test_spec();
+  spec.doppler_s = 0.0;
+  const auto run = [&](const Config& config) {
+    const auto d = test::run_drive(config, traj, corridor, spec, 80);
+    std::size_t off = 0;
+    std::size_t off_and_ok = 0;
+    for (std::size_t i = 1; i < d.results.size(); ++i) {
+      if ((d.estimate[i].t() - d.truth[i].t()).norm() < 1.0) continue;
+      ++off;
+      off_and_ok += d.results[i].status == Status::Ok;
+    }
+    INFO("along-track error at the end " << d.estimate.back().x - d.truth.back().x << " m; " << off
+                                         << " scans a metre or more off, " << off_and_ok << " of them Ok");
+    // What the test exercises while the case is unsolved; a fix makes this fail, and the test
+    // should then check that the drive is tracked instead.
+    CHECK(off > 40);
+    return off_and_ok;
+  };
+  Config config = *preset("cfeard");
+  config.sensor.doppler_s = 0.0;
+  CHECK(run(config) == 0);
+  // The guard bites: with the degeneracy threshold lowered, the same scans read Ok.
+  Config blind = config;
+  blind.registration.degenerate_eigenvalue = 1.0;
+  CHECK(run(blind) > 10);
 }
