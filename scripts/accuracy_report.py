@@ -175,7 +175,7 @@ def real_tables(args):
         lines.append(f"| {p} | {num(100 * r['rpe'] if ok else None, 2)} | {num(100 * r['first'] if ok else None, 2)} | "
                      f"{num(100 * r['later'] if ok else None, 2)} | {num(r.get('rpe_deg'), 3)} | "
                      f"{num(r.get('path_err'), 2)} | {num(r['median_ms'])} | "
-                     f"{'ok' if r['ok'] else 'failed: ' + r.get('error', '')} |")
+                     f"{'ok' if ok else 'failed: ' + r.get('error', '')} |")
     rerendered = {p: [load(os.path.join(args.results, p, f"real-rerendered-{s}")) for s in RERENDERED_SOURCES]
                   for p in presets}
     if any(r for rs in rerendered.values() for r in rs):

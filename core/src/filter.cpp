@@ -1,6 +1,7 @@
 #include "cfear/filter.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstring>
 #include <cmath>
@@ -40,9 +41,13 @@ std::uint32_t collect(const Bin* row, std::uint32_t first, std::uint32_t last, B
   Vec t{};
   for (std::uint32_t i = 0; i < kLanes; ++i) t[i] = threshold;
   std::uint32_t n = 0;
+  const auto words_of = [](const Mask& mask) {
+    std::array<std::uint64_t, 2> words;
+    std::memcpy(words.data(), &mask, sizeof words);
+    return words;
+  };
   const auto walk = [&](const Mask& pass, std::uint32_t at) {
-    std::uint64_t words[2];
-    std::memcpy(words, &pass, sizeof words);
+    const auto words = words_of(pass);
     for (std::uint32_t w = 0; w < 2; ++w) {
       for (std::uint64_t m = words[w] & kTopBits; m != 0; m &= m - 1) {
         out[n++] = at + w * (kLanes / 2) + static_cast<std::uint32_t>(std::countr_zero(m)) / kLaneBits;
@@ -60,10 +65,8 @@ std::uint32_t collect(const Bin* row, std::uint32_t first, std::uint32_t last, B
     const Mask p1 = compare(j + kLanes);
     const Mask p2 = compare(j + 2 * kLanes);
     const Mask p3 = compare(j + 3 * kLanes);
-    const Mask any = (p0 | p1) | (p2 | p3);
-    std::uint64_t words[2];
-    std::memcpy(words, &any, sizeof words);
-    if ((words[0] | words[1]) == 0) continue;
+    const auto any = words_of((p0 | p1) | (p2 | p3));
+    if ((any[0] | any[1]) == 0) continue;
     walk(p0, j);
     walk(p1, j + kLanes);
     walk(p2, j + 2 * kLanes);

@@ -56,7 +56,8 @@ void Registration::set_target(const KeyframeWindow& keyframes, const Registratio
     for (std::uint32_t i = 0; i < keyframes.slot_count(slot); ++i) grid_.insert(base + i, all[base + i].mean);
   }
   grid_.build();
-  // One table per target, in the grid's grouped order: what the association tests, and Omega.
+  // Per target, in the grid's grouped order: what the association tests (candidates_) and, for
+  // the nearest it keeps, Omega (omega_, read only then, so kept out of the scanned table).
   const auto grouped = grid_.grouped();
   for (std::size_t k = 0; k < grouped.size(); ++k) {
     const std::uint32_t i = grouped[k];
