@@ -69,9 +69,12 @@ def suite_tables(args, sequences):
              f"thread wall clock while other jobs ran, so medians only. Lost = replay failed or > {LOST_PCT:.0f} %."
              + (f" **Variant:** `{args.variant}`." if args.variant else "") + "\n"]
     halves = [h for h in ("test", "tuning") if any(half_of(n) == h for n, _ in sequences)]
+    # Another sensor's tables sit beside the CTS350-X suite's: their headings say which.
+    sensor = "" if args.sensor == "cts350x" else args.sensor.upper() + " "
+    title = lambda half: f"{sensor}{half} half" if sensor else f"{half.capitalize()} half"
     for half in halves:
         names = [n for n, _ in sequences if half_of(n) == half]
-        lines.append(f"\n### {half.capitalize()} half ({len(names)} sequences)\n")
+        lines.append(f"\n### {title(half)} ({len(names)} sequences)\n")
         # A lost sequence's error says only how far it wandered off: the mean over the
         # sequences a preset tracked is the figure to compare, beside its lost count.
         lines.append("| preset | trans. % | trans. % of tracked | rot. deg/100 m | worst trans. % | lost | degraded / prediction-only scans | median ms |")
@@ -91,7 +94,7 @@ def suite_tables(args, sequences):
                          f"{statistics.median(r['median_ms'] for r in ok):.2f} |")
         # Per condition: mean over its seeds of this half.
         conds = list(dict.fromkeys(condition_of(n) for n in names))
-        lines.append(f"\n{half.capitalize()} half per condition (mean translation % over its seeds; rotation deg/100 m in brackets):\n")
+        lines.append(f"\n{title(half)} per condition (mean translation % over its seeds; rotation deg/100 m in brackets):\n")
         lines.append("| condition | " + " | ".join(presets) + " |")
         lines.append("|---|" + "---|" * len(presets))
         for c in conds:
@@ -120,7 +123,7 @@ def suite_tables(args, sequences):
                          f"; sequences above 1.0 %: {sum(r['trans'] > 1.0 for r in ok)}; lost: "
                          f"{sum(res[(default, n)]['lost'] for n in names if res[(default, n)])}.")
         # Issue 11, item 4: the first registration, made without a velocity, against the later ones.
-        lines.append(f"\n{half.capitalize()} half, the first registration (made before any velocity is known) "
+        lines.append(f"\n{title(half)}, the first registration (made before any velocity is known) "
                      "against the later pairs of the same runs, per-pair error over the sequences:\n")
         lines.append("| preset | first pair cm, mean / median | later pairs cm, mean / median | first / later (means) | first pair deg | later pairs deg |")
         lines.append("|---|---|---|---|---|---|")
@@ -136,7 +139,7 @@ def suite_tables(args, sequences):
                          f"{statistics.fmean(r['first_deg'] for r in ok):.3f} | "
                          f"{statistics.fmean(r['later_deg'] for r in ok):.3f} |")
     # Every sequence, for the record.
-    lines.append("\n### Every sequence (translation % / rotation deg/100 m)\n")
+    lines.append(f"\n### {sensor + 'every' if sensor else 'Every'} sequence (translation % / rotation deg/100 m)\n")
     lines.append("| sequence | half | km | scans | " + " | ".join(presets) + " |")
     lines.append("|---|---|---|---|" + "---|" * len(presets))
     for n, sim_args in sequences:
@@ -145,7 +148,7 @@ def suite_tables(args, sequences):
         cells = [("**lost** " if r["lost"] else "") + f"{num(r.get('trans'))} / {num(r.get('rot'))}" if r else "not run"
                  for r in (res[(p, n)] for p in presets)]
         lines.append(f"| {n} | {half_of(n)} | {km} | {first['scans'] if first else '—'} | " + " | ".join(cells) + " |")
-    lines.append("\nSimulator arguments: `cfear sim <condition's arguments> --seed <seed> --sensor cts350x`, the "
+    lines.append(f"\nSimulator arguments: `cfear sim <condition's arguments> --seed <seed> --sensor {args.sensor}`, the "
                  "condition table is in `scripts/accuracy-suite`; simulator model 2 (returns carry the FMCW "
                  "Doppler range shift of the ego motion, as a real Navtech's do; the published presets do "
                  "not correct it, cfeard does).")
@@ -153,6 +156,7 @@ def suite_tables(args, sequences):
 
 
 RERENDERED_SOURCES = (0, 5, 10)  # scripts/accuracy-suite's rerendered_sources
+OXFORD_STARTS = range(1, 10)  # scripts/accuracy-suite's oxford_starts
 
 
 def real_tables(args):
@@ -176,6 +180,24 @@ def real_tables(args):
                      f"{num(100 * r['later'] if ok else None, 2)} | {num(r.get('rpe_deg'), 3)} | "
                      f"{num(r.get('path_err'), 2)} | {num(r['median_ms'])} | "
                      f"{'ok' if ok else 'failed: ' + r.get('error', '')} |")
+    # Item 4: pairs 2..10 registered first (a replay started at the pair's first scan) against
+    # the same pairs registered later (the whole drive's pairs after its first).
+    starts = {p: [load(os.path.join(args.results, p, f"real-oxford-from-{s}")) for s in OXFORD_STARTS] for p in presets}
+    if any(r for rs in starts.values() for r in rs):
+        lines.append(f"\nThe first registration on real data: pairs 2–10 of the sample, each registered as the first "
+                     "registration of a replay started at its first scan (no velocity, one keyframe), against the "
+                     "same nine pairs registered later in the whole drive (the table above's later pairs):\n")
+        lines.append("| preset | as first registrations, cm mean / worst | registered later, cm mean | first / later |")
+        lines.append("|---|---|---|---|")
+        for p in presets:
+            rs = [r for r in starts[p] if r and r.get("ok")]
+            later = ox[p]["later"] if ox[p] and ox[p].get("ok") else None
+            if len(rs) != len(OXFORD_STARTS) or later is None:
+                lines.append(f"| {p} | failed on {len(OXFORD_STARTS) - len(rs)} of {len(OXFORD_STARTS)} | | |")
+                continue
+            first = statistics.fmean(r["first"] for r in rs)
+            lines.append(f"| {p} | {num(100 * first, 2)} / {num(100 * max(r['first'] for r in rs), 2)} | "
+                         f"{num(100 * later, 2)} | {first / later:.2f} |")
     rerendered = {p: [load(os.path.join(args.results, p, f"real-rerendered-{s}")) for s in RERENDERED_SOURCES]
                   for p in presets}
     if any(r for rs in rerendered.values() for r in rs):
@@ -282,13 +304,15 @@ def main():
     ap = argparse.ArgumentParser()
     for opt in ("--work", "--results", "--presets", "--half", "--commit", "--cpu", "--doc", "--svg", "--variant"):
         ap.add_argument(opt, default="")
+    ap.add_argument("--sensor", default="cts350x")
+    ap.add_argument("--section", default="suite")  # the GENERATED block the suite's tables go to
     ap.add_argument("--figure", default="0")
     ap.add_argument("sequences", nargs="*")
     args = ap.parse_args()
     sequences = [tuple(s.split("|", 1)) for s in args.sequences]
     # --half real leaves the simulated suite's tables in the document as they are.
-    sections = {} if args.half == "real" else {"suite": suite_tables(args, sequences)}
-    if args.half != "tune":  # real data is held out like the test half
+    sections = {} if args.half == "real" else {args.section: suite_tables(args, sequences)}
+    if args.half != "tune" and args.sensor == "cts350x":  # real data is held out like the test half
         sections["real"] = real_tables(args)
     if args.figure == "1":
         sections["figure"] = figure_section(args)

@@ -41,7 +41,15 @@ if(TARGET cfear AND Python3_FOUND)
   add_test(NAME accuracy_suite_short_trips
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_suite_short ${PROJECT_SOURCE_DIR} $<TARGET_FILE:cfear>
                    ${CMAKE_CURRENT_BINARY_DIR}/accuracy-short-trips filter.z_min=250)
+  # The real-data guard on the first registration trips: the replays started mid-drive see only
+  # the nearest 15 m, and their first registrations go metres wrong (skipped without ../shared).
+  add_test(NAME accuracy_suite_short_trips_first
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_suite_short ${PROJECT_SOURCE_DIR} $<TARGET_FILE:cfear>
+                   ${CMAKE_CURRENT_BINARY_DIR}/accuracy-short-trips-first first:filter.max_range_m=15)
   set_tests_properties(accuracy_suite_short PROPERTIES LABELS accuracy TIMEOUT 600)
+  set_tests_properties(accuracy_suite_short_trips_first PROPERTIES LABELS accuracy TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "FAIL: real Oxford: cfeard's first registrations [0-9.]+ cm exceed"
+                       SKIP_REGULAR_EXPRESSION "real data skipped")
   set_tests_properties(accuracy_suite_short_trips PROPERTIES LABELS accuracy TIMEOUT 600
                        PASS_REGULAR_EXPRESSION "FAIL: urban-101: cfeard [0-9.]+ % is not below 0.5 %")
   add_dependencies(tests-accuracy cfear)
