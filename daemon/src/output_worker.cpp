@@ -50,6 +50,12 @@ class LatencyHistogram {
   std::int64_t max_ = 0;
 };
 
+// A scan no registration measured carries NaN variances: its sigmas go out as "not available",
+// never as zero (certainty).
+double std_of(double variance) noexcept {
+  return variance >= 0.0 ? std::sqrt(variance) : cc::OdometrySet::kNa;
+}
+
 cc::State state_of(cfear::Status s) noexcept {
   switch (s) {
     case cfear::Status::Ok: return cc::State::Ok;
@@ -109,9 +115,9 @@ class OutputWorker final : public Worker {
     set.x_m = r.pose.x;
     set.y_m = r.pose.y;
     set.yaw_rad = r.pose.yaw;
-    set.std_x_m = std::sqrt(std::max(r.var_x, 0.0));
-    set.std_y_m = std::sqrt(std::max(r.var_y, 0.0));
-    set.std_yaw_rad = std::sqrt(std::max(r.var_yaw, 0.0));
+    set.std_x_m = std_of(r.var_x);
+    set.std_y_m = std_of(r.var_y);
+    set.std_yaw_rad = std_of(r.var_yaw);
     set.vx_mps = r.velocity.vx;
     set.vy_mps = r.velocity.vy;
     set.yaw_rate_radps = r.velocity.yaw_rate;

@@ -1,6 +1,7 @@
 // Bad input never crashes: each case yields a status and a prediction-only pose.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -150,6 +151,30 @@ TEST_CASE("too few surface points: prediction only, velocity kept", "[bad-input]
   CHECK(p.surface_point_count < 10);
   CHECK(p.velocity.vx == before.vx);  // kept, not re-estimated from nothing
   CHECK(p.pose.x > 0.0);  // predicted forward with the velocity
+}
+
+TEST_CASE("only a registered scan reports a covariance: the rest report none and not zero", "[bad-input]") {
+  const auto unmeasured = [](const Result& r) {
+    return std::all_of(r.covariance.begin(), r.covariance.end(), [](double v) { return std::isnan(v); });
+  };
+  Fixture f;
+  const Result first = f.good();
+  CHECK(first.status == Status::Initialising);
+  CHECK(unmeasured(first));
+  for (int i = 0; i < 3; ++i) f.good();
+  const Result registered = f.good();
+  REQUIRE((registered.status == Status::Ok || registered.status == Status::Degraded));
+  for (const int d : {0, 4, 8}) CHECK(registered.covariance[static_cast<std::size_t>(d)] > 0.0);
+  // No returns at all: the pose is a prediction, and nothing measured it.
+  std::fill(f.buf.bins.begin(), f.buf.bins.end(), 0);
+  for (auto& s : f.buf.stamps) s += 250'000'000;
+  const Result predicted = f.odo.process(f.buf.view());
+  REQUIRE(predicted.status == Status::PredictionOnly);
+  CHECK(unmeasured(predicted));
+  // An unusable scan (its time runs backwards) is rejected, and nothing measured it either.
+  const Result rejected = f.odo.process(f.buf.view());
+  REQUIRE(rejected.status == Status::InvalidInput);
+  CHECK(unmeasured(rejected));
 }
 
 TEST_CASE("bad parameters are rejected at construction naming the parameter", "[bad-input]") {

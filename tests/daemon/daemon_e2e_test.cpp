@@ -115,6 +115,15 @@ TEST_CASE("end to end: the candump output decodes to the offline estimator's pos
   // The estimate is not trivial: the synthetic vehicle drove 4 m/s for 7 scan periods.
   CHECK(std::hypot(can.back().x_m, can.back().y_m) > 4.0);
   CHECK(can.front().state == cfear::can::State::Initialising);
+  // The first scan was not registered: its sigmas are "not available" on the wire, not zero.
+  CHECK(std::isnan(can.front().std_x_m));
+  CHECK(std::isnan(can.front().std_y_m));
+  CHECK(std::isnan(can.front().std_yaw_rad));
+  // A registered one's are the estimator's own, to the wire's resolution.
+  REQUIRE(ref.back().status == cfear::Status::Ok);
+  CHECK(can.back().std_x_m == Approx(std::sqrt(ref.back().covariance[0])).margin(0.0006));
+  CHECK(can.back().std_y_m == Approx(std::sqrt(ref.back().covariance[4])).margin(0.0006));
+  CHECK(can.back().std_yaw_rad == Approx(std::sqrt(ref.back().covariance[8])).margin(2e-5));
   // Pose file: one TUM line per published scan.
   std::ifstream tum(poses);
   std::size_t lines = 0;

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <limits>
 
 #include "cfear/types.hpp"
 
@@ -43,13 +44,23 @@ struct StageTimings {  // zero unless a StageClock was given
   std::int64_t total_ns = 0;
 };
 
+// The covariance of a scan no registration measured (the first scan, a prediction, an unusable
+// scan): not a number, so that nothing downstream reads it as certainty.
+inline constexpr Matrix3 kUnmeasuredCovariance = [] {
+  Matrix3 m{};
+  m.fill(std::numeric_limits<double>::quiet_NaN());
+  return m;
+}();
+
 struct Result {
   std::int64_t stamp_ns = 0;  // reference (mid-sweep) time the pose is valid at
   Status status = Status::Initialising;
   InputError input_error = InputError::None;
   Pose2 pose;                 // sensor pose in the odometry frame
   Velocity2 velocity;         // body-frame velocity estimate
-  Matrix3 covariance{};       // of the scan-to-keyframe increment (x, y, yaw), row-major
+  // Of the scan-to-keyframe registration (x, y, yaw in the odometry frame), row-major; set
+  // for Ok and Degraded, kUnmeasuredCovariance otherwise.
+  Matrix3 covariance = kUnmeasuredCovariance;
   Quality quality;
   std::uint32_t point_count = 0;
   std::uint32_t surface_point_count = 0;
