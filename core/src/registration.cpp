@@ -34,7 +34,8 @@ Registration::Registration(std::uint32_t max_source_points, std::uint32_t window
       candidates_(static_cast<std::size_t>(window) * max_surface_points),
       omega_(static_cast<std::size_t>(window) * max_surface_points),
       max_correspondences_(static_cast<std::size_t>(max_source_points) * window),
-      terms_(static_cast<std::size_t>(max_source_points) * window / kLanes + 1) {}
+      terms_(static_cast<std::size_t>(max_source_points) * window / kLanes + 1),
+      source_of_(max_correspondences_ + kLanes, 0) {}
 
 void Registration::set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept {
   const bool same = keyframes_ == &keyframes && target_version_ == keyframes.version() &&
@@ -108,6 +109,7 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
                                              t.planarity, n.dot(t.normal));
       const Omega& o = omega_[best[k]];
       set_term(correspondence_count_, source[s].mean, t.mean, o.o00, o.o01, o.o11, w);
+      source_of_[correspondence_count_] = s;
       ++correspondence_count_;
     }
   }
@@ -118,17 +120,21 @@ std::uint32_t Registration::associate(std::span<const SurfacePoint> source, cons
 }
 
 double Registration::evaluate(const SE2& pose, const RegistrationParams& params, Eigen::Matrix3d& h,
-                              Eigen::Vector3d& g) const noexcept {
-  // One loop per loss, so the loss is chosen once per evaluation, not once per residual.
+                              Eigen::Vector3d& g, Sandwich* sandwich) const noexcept {
+  // One loop per loss, so the loss is chosen once per evaluation, not once per residual; the
+  // sandwich's sums only in the evaluation at the solution.
   switch (params.loss) {
     case Loss::Huber:
-      return accumulate<HuberLoss>(pose, HuberLoss(params.loss_scale), h, g);
+      return sandwich ? accumulate<HuberLoss, true>(pose, HuberLoss(params.loss_scale), h, g, sandwich)
+                      : accumulate<HuberLoss, false>(pose, HuberLoss(params.loss_scale), h, g, nullptr);
     case Loss::Cauchy:
-      return accumulate<CauchyLoss>(pose, CauchyLoss(params.loss_scale), h, g);
+      return sandwich ? accumulate<CauchyLoss, true>(pose, CauchyLoss(params.loss_scale), h, g, sandwich)
+                      : accumulate<CauchyLoss, false>(pose, CauchyLoss(params.loss_scale), h, g, nullptr);
     case Loss::None:
       break;
   }
-  return accumulate<QuadraticLoss>(pose, QuadraticLoss(params.loss_scale), h, g);
+  return sandwich ? accumulate<QuadraticLoss, true>(pose, QuadraticLoss(params.loss_scale), h, g, sandwich)
+                  : accumulate<QuadraticLoss, false>(pose, QuadraticLoss(params.loss_scale), h, g, nullptr);
 }
 
 template <typename Visit>
@@ -145,13 +151,20 @@ void Registration::for_each_pair(const SE2& pose, Visit&& visit) const noexcept 
   }
 }
 
-template <typename Kernel>
-double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h,
-                                Eigen::Vector3d& g) const noexcept {
+template <typename Kernel, bool kSandwich>
+double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h, Eigen::Vector3d& g,
+                                Sandwich* sandwich) const noexcept {
   // Accumulated per lane: the upper triangle of H, then g.
   Lanes h00{}, h01{}, h02{}, h11{}, h12{}, h22{};
   Lanes g0{}, g1{}, g2{};
   Lanes cost{};
+  // The sandwich's: the curvature term's upper triangle per lane; the gradient per source
+  // point, whose correspondences are contiguous, closed into the scatter when the point changes.
+  Lanes c00{}, c01{}, c02{}, c11{}, c12{}, c22{};
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  std::uint32_t current = source_of_[0];
+  std::uint32_t k = 0;
   for_each_pair(pose, [&](const TermPieces<Lanes>& q, const Lanes& weight) {
     const Lanes w = weight * kernel.weight(q.e2);
     cost += weight * kernel.cost(q.e2);
@@ -164,10 +177,33 @@ double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Ma
     g0 += w * q.g0;
     g1 += w * q.g1;
     g2 += w * q.g2;
+    if constexpr (kSandwich) {
+      const Lanes cv = weight * kernel.curvature(q.e2);
+      c00 += cv * q.g0 * q.g0;
+      c01 += cv * q.g0 * q.g1;
+      c02 += cv * q.g0 * q.g2;
+      c11 += cv * q.g1 * q.g1;
+      c12 += cv * q.g1 * q.g2;
+      c22 += cv * q.g2 * q.g2;
+      for (std::uint32_t lane = 0; lane < kLanes && k < correspondence_count_; ++lane, ++k) {
+        if (source_of_[k] != current) {
+          scatter.noalias() += point * point.transpose();
+          point.setZero();
+          current = source_of_[k];
+        }
+        point += w[lane] * Eigen::Vector3d{q.g0[lane], q.g1[lane], q.g2[lane]};
+      }
+    }
   });
   h << lane_sum(h00), lane_sum(h01), lane_sum(h02), lane_sum(h01), lane_sum(h11), lane_sum(h12), lane_sum(h02),
       lane_sum(h12), lane_sum(h22);
   g << lane_sum(g0), lane_sum(g1), lane_sum(g2);
+  if constexpr (kSandwich) {
+    scatter.noalias() += point * point.transpose();
+    sandwich->scatter = scatter;
+    sandwich->curvature << lane_sum(c00), lane_sum(c01), lane_sum(c02), lane_sum(c01), lane_sum(c11),
+        lane_sum(c12), lane_sum(c02), lane_sum(c12), lane_sum(c22);
+  }
   return lane_sum(cost);
 }
 
@@ -313,7 +349,8 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
   if (n < params.min_correspondences) return out;
   Eigen::Matrix3d h;
   Eigen::Vector3d g;
-  out.cost = evaluate(x, params, h, g);
+  Sandwich parts;
+  out.cost = evaluate(x, params, h, g, &parts);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h, Eigen::EigenvaluesOnly);
   out.min_information_eigenvalue = eig.eigenvalues()(0);  // the data's own: degeneracy
   // One decomposition in the lock's units serves both the reported measure and the lock.
@@ -323,16 +360,24 @@ RegistrationOutcome Registration::align(std::span<const SurfacePoint> source, co
     out.locked_directions = lock_degenerate(scaled, params.lock_information, *prior, x);
     if (out.locked_directions > 0) {
       out.pose = x;
-      out.cost = evaluate(x, params, h, g);
+      out.cost = evaluate(x, params, h, g, &parts);
     }
   }
+  // The covariance is the sandwich A^-1 B A^-1: A the cost's true Hessian (the robust loss's
+  // curvature included), B the scatter of the gradient summed per source point. It holds
+  // whatever the weights and the loss, and a source point matched in several keyframes counts
+  // once: its own noise is in all of those residuals. The prior adds its information to both.
+  // Where the loss's curvature leaves A not positive definite, the IRLS Hessian stands in.
+  const Eigen::Matrix3d data_information = h;
   add_prior(prior, x, params, h, g);  // the data's information at x plus the prior's
   out.information = h;
-  const int dim = params.cost == Cost::P2L ? 1 : 2;
-  const double residuals = static_cast<double>(n) * dim;
-  const double scale = residuals > 3.0 ? out.cost / (residuals - 3.0) : 1.0;
-  const Eigen::FullPivLU<Eigen::Matrix3d> lu(h);
-  out.covariance = lu.isInvertible() ? Eigen::Matrix3d(lu.inverse() * scale)
+  const Eigen::Matrix3d prior_information = h - data_information;
+  const Eigen::Matrix3d true_hessian = h + parts.curvature;
+  const Eigen::LLT<Eigen::Matrix3d> llt(true_hessian);
+  const Eigen::Matrix3d a = llt.info() == Eigen::Success ? true_hessian : h;
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(a);
+  const Eigen::Matrix3d b = parts.scatter + prior_information;
+  out.covariance = lu.isInvertible() ? Eigen::Matrix3d(lu.inverse() * b * lu.inverse().transpose())
                                      : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * 1e6);
   out.converged = x.t().allFinite() && std::isfinite(x.yaw) && out.covariance.allFinite();
   return out;

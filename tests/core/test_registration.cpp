@@ -6,10 +6,12 @@
 #include <cstdint>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include <Eigen/LU>
 
+#include "cfear/config.hpp"
 #include "cfear/keyframes.hpp"
 #include "cfear/registration.hpp"
 #include "cfear/registration_policies.hpp"
@@ -499,4 +501,55 @@ TEST_CASE("the start search judges each start with the source points its motion 
   const auto fixed = s.reg.align_from_start(bent, SE2{}, rp);
   REQUIRE(fixed.converged);
   CHECK((fixed.pose.t() - truth.t()).norm() > (found.pose.t() - truth.t()).norm());
+}
+
+// The reported covariance is what a CAN consumer fuses: it must match how far the estimate
+// actually scatters. Noise on the source's surface points, many draws, with each loss (a
+// robust one's residuals are mostly beyond its scale here); the same keyframe once, and as four
+// copies (a source point then matches four times, with one noise: one measurement, not four).
+namespace {
+struct Scatter {
+  Eigen::Vector3d observed;  // standard deviation of the estimate over the draws
+  Eigen::Vector3d reported;  // root of the mean reported variance
+};
+Scatter scatter_of(const KnownMotion& k, Loss loss, std::uint32_t copies) {
+  RegistrationParams params = preset("cfeard")->registration;
+  params.prior_weight = 0.0;  // the data's own covariance
+  params.loss = loss;
+  KeyframeWindow keyframes(copies, 4096);
+  Registration reg(4096, copies, 4096);
+  for (std::uint32_t c = 0; c < copies; ++c) keyframes.add(SE2{}, k.target);
+  reg.set_target(keyframes, params);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  constexpr int kDraws = 200;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero(), variance = Eigen::Vector3d::Zero();
+  for (int d = 0; d < kDraws; ++d) {
+    std::vector<SurfacePoint> source = k.source;
+    for (auto& s : source) s.mean += Eigen::Vector2d(noise(rng), noise(rng));
+    const RegistrationOutcome out = reg.align(source, k.truth, params);
+    if (!out.converged) return {};
+    const Eigen::Vector3d e(out.pose.x - k.truth.x, out.pose.y - k.truth.y, out.pose.yaw - k.truth.yaw);
+    sum += e;
+    sum2 += e.cwiseProduct(e);
+    variance += out.covariance.diagonal();
+  }
+  const Eigen::Vector3d mean = sum / kDraws;
+  return {(sum2 / kDraws - mean.cwiseProduct(mean)).cwiseSqrt(), (variance / kDraws).cwiseSqrt()};
+}
+}  // namespace
+
+TEST_CASE("the reported covariance matches the scatter of the estimate with each loss and four keyframe copies", "[registration]") {
+  const KnownMotion k = known_motion();
+  for (const Loss loss : {Loss::None, Loss::Huber, Loss::Cauchy}) {
+    for (const std::uint32_t copies : {1U, 4U}) {
+      const Scatter s = scatter_of(k, loss, copies);
+      for (int i = 0; i < 3; ++i) {
+        INFO("loss " << static_cast<int>(loss) << ", keyframe copies " << copies << ", axis " << i << ": observed "
+                     << s.observed(i) << ", reported " << s.reported(i));
+        CHECK(s.reported(i) > 0.75 * s.observed(i));
+        CHECK(s.reported(i) < 1.33 * s.observed(i));
+      }
+    }
+  }
 }

@@ -107,11 +107,20 @@ class Registration {
   // Calls visit(TermPieces<Lanes>, similarity weights) for each pair of correspondences at `pose`.
   template <typename Visit>
   void for_each_pair(const SE2& pose, Visit&& visit) const noexcept;
-  // Cost (sum of weighted robust costs) at `pose`, with the normal equations H and g.
-  double evaluate(const SE2& pose, const RegistrationParams& params, Eigen::Matrix3d& h,
-                  Eigen::Vector3d& g) const noexcept;
-  template <typename Kernel>
-  double accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h, Eigen::Vector3d& g) const noexcept;
+  // The sandwich covariance's pieces at the solution: the robust loss's curvature term of the
+  // cost's Hessian (what IRLS leaves out), and the scatter of the gradient, sum over source
+  // points of g_s g_s^T with g_s the gradient of that point's correspondences together.
+  struct Sandwich {
+    Eigen::Matrix3d curvature = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  };
+  // Cost (sum of weighted robust costs) at `pose`, with the normal equations H and g, and
+  // the sandwich's pieces when asked for.
+  double evaluate(const SE2& pose, const RegistrationParams& params, Eigen::Matrix3d& h, Eigen::Vector3d& g,
+                  Sandwich* sandwich = nullptr) const noexcept;
+  template <typename Kernel, bool kSandwich>
+  double accumulate(const SE2& pose, const Kernel& kernel, Eigen::Matrix3d& h, Eigen::Vector3d& g,
+                    Sandwich* sandwich) const noexcept;
   // Sum over the current correspondences of weight x robust weight at `pose`.
   double support(const SE2& pose, const RegistrationParams& params) const noexcept;
   template <typename Kernel>
@@ -151,6 +160,9 @@ class Registration {
   std::size_t max_correspondences_ = 0;
   std::vector<TermPair> terms_;   // the same correspondences, as the solver reads them
   std::uint32_t correspondence_count_ = 0;
+  // Per correspondence, its source point. Association appends them in source order, so one
+  // source point's correspondences are contiguous.
+  std::vector<std::uint32_t> source_of_;
 };
 
 template <typename SourceFor>

@@ -71,7 +71,9 @@ inline TermPieces<T> point_to_target(T c, T s, T tx, T ty, T px, T py, T mux, T 
 }
 
 // Robust losses: rho(e) with rho(e) ~ e^2 / 2 near zero, and the IRLS weight rho'(e) / e,
-// both from e^2 (no square root on the common path); T: double or Lanes.
+// both from e^2 (no square root on the common path); T: double or Lanes. curvature(e^2) is
+// 4 d^2 rho / d(e^2)^2: the cost's true Hessian is weight H + curvature g g^T (IRLS keeps the
+// first term only), which the covariance needs.
 struct QuadraticLoss {
   explicit QuadraticLoss(double /*scale*/) noexcept {}
   template <typename T>
@@ -81,6 +83,10 @@ struct QuadraticLoss {
   template <typename T>
   T cost(T e2) const noexcept {
     return 0.5 * e2;
+  }
+  template <typename T>
+  T curvature(T /*e2*/) const noexcept {
+    return T{};
   }
 };
 
@@ -93,6 +99,10 @@ struct HuberLoss {
   template <typename T>
   T cost(T e2) const noexcept {
     return select(e2 <= delta2_, 0.5 * e2, delta_ * (lane_sqrt(e2) - 0.5 * delta_));
+  }
+  template <typename T>
+  T curvature(T e2) const noexcept {
+    return select(e2 <= delta2_, T{}, -delta_ / (e2 * lane_sqrt(e2)));
   }
 
  private:
@@ -111,6 +121,11 @@ struct CauchyLoss {
     const T u = e2 * inv_c2_;
     // Near zero 1 + u rounds away the digits of u; there ln(1 + u) = u - u^2/2 + u^3/3 to 1e-12.
     return half_c2_ * select(u < 1e-4, u * (1.0 - u * (0.5 - u * (1.0 / 3.0))), log_at_least_one(1.0 + u));
+  }
+  template <typename T>
+  T curvature(T e2) const noexcept {
+    const T w = weight(e2);
+    return -2.0 * inv_c2_ * w * w;
   }
 
  private:
