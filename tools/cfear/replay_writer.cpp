@@ -22,7 +22,9 @@ std::ofstream open_out(const std::filesystem::path& file) {
 double ms(std::int64_t ns) { return static_cast<double>(ns) * 1e-6; }
 
 // NaN (written "nan") where no registration measured the scan.
-double std_of(double variance) { return variance >= 0.0 ? std::sqrt(variance) : std::numeric_limits<double>::quiet_NaN(); }
+double std_of(double variance) {
+  return variance >= 0.0 ? std::sqrt(variance) : std::numeric_limits<double>::quiet_NaN();
+}
 
 }  // namespace
 
