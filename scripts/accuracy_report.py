@@ -47,6 +47,16 @@ def load(out):
     return res
 
 
+def runs_ok(args, preset, names):
+    """The replays `names` of a preset that went through, and whether any was run at all."""
+    rs = [load(os.path.join(args.results, preset, n)) for n in names]
+    return [r for r in rs if r and r.get("ok")], any(rs)
+
+
+def failed_row(preset, got, wanted, columns):
+    return f"| {preset} | failed on {wanted - got} of {wanted} |" + " |" * (columns - 2)
+
+
 def num(v, d=2):
     return "—" if v is None or v != v else f"{v:.{d}f}"
 
@@ -182,25 +192,24 @@ def real_tables(args):
                      f"{'ok' if ok else 'failed: ' + r.get('error', '')} |")
     # Item 4: pairs 2..10 registered first (a replay started at the pair's first scan) against
     # the same pairs registered later (the whole drive's pairs after its first).
-    starts = {p: [load(os.path.join(args.results, p, f"real-oxford-from-{s}")) for s in OXFORD_STARTS] for p in presets}
-    if any(r for rs in starts.values() for r in rs):
+    starts = {p: runs_ok(args, p, [f"real-oxford-from-{s}" for s in OXFORD_STARTS]) for p in presets}
+    if any(ran for _, ran in starts.values()):
         lines.append(f"\nThe first registration on real data: pairs 2–10 of the sample, each registered as the first "
                      "registration of a replay started at its first scan (no velocity, one keyframe), against the "
                      "same nine pairs registered later in the whole drive (the table above's later pairs):\n")
         lines.append("| preset | as first registrations, cm mean / worst | registered later, cm mean | first / later |")
         lines.append("|---|---|---|---|")
         for p in presets:
-            rs = [r for r in starts[p] if r and r.get("ok")]
+            rs = starts[p][0]
             later = ox[p]["later"] if ox[p] and ox[p].get("ok") else None
             if len(rs) != len(OXFORD_STARTS) or later is None:
-                lines.append(f"| {p} | failed on {len(OXFORD_STARTS) - len(rs)} of {len(OXFORD_STARTS)} | | |")
+                lines.append(failed_row(p, len(rs), len(OXFORD_STARTS), 4))
                 continue
             first = statistics.fmean(r["first"] for r in rs)
             lines.append(f"| {p} | {num(100 * first, 2)} / {num(100 * max(r['first'] for r in rs), 2)} | "
                          f"{num(100 * later, 2)} | {first / later:.2f} |")
-    rerendered = {p: [load(os.path.join(args.results, p, f"real-rerendered-{s}")) for s in RERENDERED_SOURCES]
-                  for p in presets}
-    if any(r for rs in rerendered.values() for r in rs):
+    rerendered = {p: runs_ok(args, p, [f"real-rerendered-{s}" for s in RERENDERED_SOURCES]) for p in presets}
+    if any(ran for _, ran in rerendered.values()):
         lines.append("\nThe same real scene with an exact truth: scan 0, 5 or 10 of the sample re-rendered along the "
                      "reference (`cfear rerender`: each azimuth from the sensor's pose at its own time, so the "
                      "drive has the sweep's motion distortion, and with the Doppler range shift of its own speed, "
@@ -210,9 +219,9 @@ def real_tables(args):
         lines.append("| preset | per-pair translation cm | per-pair yaw deg | distance error % | worst drive's per-pair cm |")
         lines.append("|---|---|---|---|---|")
         for p in presets:
-            rs = [r for r in rerendered[p] if r and r.get("ok")]
+            rs = rerendered[p][0]
             if len(rs) != len(RERENDERED_SOURCES):
-                lines.append(f"| {p} | failed on {len(RERENDERED_SOURCES) - len(rs)} of {len(RERENDERED_SOURCES)} | | | |")
+                lines.append(failed_row(p, len(rs), len(RERENDERED_SOURCES), 5))
                 continue
             mean = lambda key: sum(r[key] for r in rs) / len(rs)
             lines.append(f"| {p} | {num(100 * mean('rpe'), 2)} | {num(mean('rpe_deg'), 3)} | {num(mean('path_err'), 2)} | "

@@ -16,6 +16,8 @@ import os
 import statistics
 import sys
 
+from accuracy_report import half_of
+
 
 def tum(path):
     out = []
@@ -27,10 +29,14 @@ def tum(path):
     return out
 
 
+def wrap(angle):
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
 def relative(a, b):
     c, s = math.cos(a[3]), math.sin(a[3])
     dx, dy = b[1] - a[1], b[2] - a[2]
-    return c * dx + s * dy, -s * dx + c * dy, math.atan2(math.sin(b[3] - a[3]), math.cos(b[3] - a[3]))
+    return c * dx + s * dy, -s * dx + c * dy, wrap(b[3] - a[3])
 
 
 def at(truth, t):  # the truth interpolated at time t
@@ -40,7 +46,7 @@ def at(truth, t):  # the truth interpolated at time t
         lo, hi = (mid, hi) if truth[mid][0] <= t else (lo, mid)
     a, b = truth[lo], truth[hi]
     w = 0.0 if b[0] == a[0] else min(max((t - a[0]) / (b[0] - a[0]), 0.0), 1.0)
-    dyaw = math.atan2(math.sin(b[3] - a[3]), math.cos(b[3] - a[3]))
+    dyaw = wrap(b[3] - a[3])
     return t, a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2]), a[3] + w * dyaw
 
 
@@ -52,7 +58,7 @@ def main():
         out = os.path.join(results, name)
         if name.startswith("real-") or not os.path.exists(os.path.join(out, "scans.csv")):
             continue
-        if half and (int(name.rsplit("-", 1)[1]) % 2 == 1) != (half == "test"):
+        if half and half_of(name) != ("test" if half == "test" else "tuning"):
             continue
         truth = tum(os.path.join(sequences, name, "gt", "poses_tum.txt"))
         estimate = tum(os.path.join(out, "poses_tum.txt"))

@@ -35,7 +35,7 @@ Registration::Registration(std::uint32_t max_source_points, std::uint32_t window
       omega_(static_cast<std::size_t>(window) * max_surface_points),
       max_correspondences_(static_cast<std::size_t>(max_source_points) * window),
       terms_(static_cast<std::size_t>(max_source_points) * window / kLanes + 1),
-      source_of_(max_correspondences_ + kLanes, 0) {}
+      source_of_(max_correspondences_, 0) {}
 
 void Registration::set_target(const KeyframeWindow& keyframes, const RegistrationParams& params) noexcept {
   const bool same = keyframes_ == &keyframes && target_version_ == keyframes.version() &&
@@ -163,7 +163,7 @@ double Registration::accumulate(const SE2& pose, const Kernel& kernel, Eigen::Ma
   Lanes c00{}, c01{}, c02{}, c11{}, c12{}, c22{};
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
-  std::uint32_t current = source_of_[0];
+  std::uint32_t current = 0;  // a first point other than 0 closes an empty gradient: no term
   std::uint32_t k = 0;
   for_each_pair(pose, [&](const TermPieces<Lanes>& q, const Lanes& weight) {
     const Lanes w = weight * kernel.weight(q.e2);

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "cfear/can/packer.hpp"
+#include "cfear/result.hpp"
 #include "shared.hpp"
 
 namespace cfear::daemon {
@@ -49,12 +50,6 @@ class LatencyHistogram {
   std::uint64_t total_ = 0;
   std::int64_t max_ = 0;
 };
-
-// A scan no registration measured carries NaN variances: its sigmas go out as "not available",
-// never as zero (certainty).
-double std_of(double variance) noexcept {
-  return variance >= 0.0 ? std::sqrt(variance) : cc::OdometrySet::kNa;
-}
 
 cc::State state_of(cfear::Status s) noexcept {
   switch (s) {
@@ -115,9 +110,10 @@ class OutputWorker final : public Worker {
     set.x_m = r.pose.x;
     set.y_m = r.pose.y;
     set.yaw_rad = r.pose.yaw;
-    set.std_x_m = std_of(r.var_x);
-    set.std_y_m = std_of(r.var_y);
-    set.std_yaw_rad = std_of(r.var_yaw);
+    // A scan no registration measured has NaN variances: "not available" on the wire, not zero.
+    set.std_x_m = cfear::sigma_of(r.var_x);
+    set.std_y_m = cfear::sigma_of(r.var_y);
+    set.std_yaw_rad = cfear::sigma_of(r.var_yaw);
     set.vx_mps = r.velocity.vx;
     set.vy_mps = r.velocity.vy;
     set.yaw_rate_radps = r.velocity.yaw_rate;

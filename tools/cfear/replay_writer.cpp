@@ -1,13 +1,12 @@
 #include "replay_writer.hpp"
 
 #include <cinttypes>
-#include <cmath>
 #include <cstdio>
-#include <limits>
 #include <numbers>
 
 #include "cfear/datasets/trajectory.hpp"
 #include "cfear/eval/pose_io.hpp"
+#include "cfear/result.hpp"
 #include "replay.hpp"
 
 namespace cfear::cli {
@@ -20,11 +19,6 @@ std::ofstream open_out(const std::filesystem::path& file) {
 }
 
 double ms(std::int64_t ns) { return static_cast<double>(ns) * 1e-6; }
-
-// NaN (written "nan") where no registration measured the scan.
-double std_of(double variance) {
-  return variance >= 0.0 ? std::sqrt(variance) : std::numeric_limits<double>::quiet_NaN();
-}
 
 }  // namespace
 
@@ -70,8 +64,8 @@ void ReplayWriter::write_row(std::size_t index, std::int64_t scan_stamp_ns, cons
                   r->surface_point_count, r->quality.correspondences, r->quality.min_information_eigenvalue,
                   r->quality.final_cost, r->quality.iterations, r->quality.outer_passes, r->new_keyframe ? 1 : 0,
                   read_ms, ms(t.filter_ns), ms(t.compensation_ns), ms(t.surface_ns), ms(t.registration_ns),
-                  ms(t.total_ns), std_of(r->covariance[0]), std_of(r->covariance[4]),
-                  std_of(r->covariance[8]) * 180.0 / std::numbers::pi);
+                  ms(t.total_ns), sigma_of(r->covariance[0]), sigma_of(r->covariance[4]),  // "nan": not registered
+                  sigma_of(r->covariance[8]) * 180.0 / std::numbers::pi);
   }
   csv_ << buffer;
 }

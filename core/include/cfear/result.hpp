@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -51,6 +52,11 @@ inline constexpr Matrix3 kUnmeasuredCovariance = [] {
   m.fill(std::numeric_limits<double>::quiet_NaN());
   return m;
 }();
+
+// One entry's standard deviation: NaN (not available) for an unmeasured one, never zero.
+inline double sigma_of(double variance) noexcept {
+  return variance >= 0.0 ? std::sqrt(variance) : std::numeric_limits<double>::quiet_NaN();
+}
 
 struct Result {
   std::int64_t stamp_ns = 0;  // reference (mid-sweep) time the pose is valid at
