@@ -60,10 +60,15 @@ def main():
             continue
         if half and half_of(name) != ("test" if half == "test" else "tuning"):
             continue
-        truth = tum(os.path.join(sequences, name, "gt", "poses_tum.txt"))
+        table = csv.DictReader(open(os.path.join(out, "scans.csv")))
+        if "std_x_m" not in (table.fieldnames or []):
+            sys.exit(f"sigma_calibration: {out}/scans.csv has no std_x_m column (replayed before 2026-12-24?)")
+        rows = [r for r in table if r["status"] not in ("dropped", "invalid-input")]  # no pose line for those
+        truth_file = os.path.join(sequences, name, "gt", "poses_tum.txt")
+        if not os.path.exists(truth_file):
+            sys.exit(f"sigma_calibration: no ground truth {truth_file} for the replay {out}")
+        truth = tum(truth_file)
         estimate = tum(os.path.join(out, "poses_tum.txt"))
-        rows = [r for r in csv.DictReader(open(os.path.join(out, "scans.csv")))
-                if r["status"] not in ("dropped", "invalid-input")]  # no pose line for those
         keyframe = None
         for row, pose in zip(rows, estimate):
             if row["status"] in ("ok", "degraded") and keyframe is not None and row["std_x_m"] != "nan":
