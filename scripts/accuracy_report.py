@@ -66,6 +66,8 @@ def condition_of(name):
 
 
 def half_of(name):
+    if name.startswith("long-"):  # the held-out long drives, a set of their own
+        return "long"
     return "test" if int(name.rsplit("-", 1)[1]) % 2 == 1 else "tuning"
 
 
@@ -78,10 +80,11 @@ def suite_tables(args, sequences):
              "Time: the estimator's own per-scan total (filter, de-skew, surface points, registration), "
              f"thread wall clock while other jobs ran, so medians only. Lost = replay failed or > {LOST_PCT:.0f} %."
              + (f" **Variant:** `{args.variant}`." if args.variant else "") + "\n"]
-    halves = [h for h in ("test", "tuning") if any(half_of(n) == h for n, _ in sequences)]
+    halves = [h for h in ("test", "tuning", "long") if any(half_of(n) == h for n, _ in sequences)]
     # Another sensor's tables sit beside the CTS350-X suite's: their headings say which.
     sensor = "" if args.sensor == "cts350x" else args.sensor.upper() + " "
-    title = lambda half: f"{sensor}{half} half" if sensor else f"{half.capitalize()} half"
+    title = lambda half: ("Long drives" if half == "long" else
+                          f"{sensor}{half} half" if sensor else f"{half.capitalize()} half")
     for half in halves:
         names = [n for n, _ in sequences if half_of(n) == half]
         lines.append(f"\n### {title(half)} ({len(names)} sequences)\n")
@@ -126,7 +129,8 @@ def suite_tables(args, sequences):
                 if d is None or "trans" not in d or (b is not None and d["trans"] > b):
                     worse.append(f"{n} ({num(d.get('trans') if d else None)} vs {num(b)})")
             ok = [res[(default, n)] for n in names if res[(default, n)] and "trans" in res[(default, n)]]
-            lines.append(f"\n{default} on the {half} half: mean {means[default]:.2f} % = "
+            where = "long drives" if half == "long" else f"{half} half"
+            lines.append(f"\n{default} on the {where}: mean {means[default]:.2f} % = "
                          f"{means[default] / means[best]:.2f} × the best published preset's ({best}, {means[best]:.2f} %); "
                          f"no worse than every published preset on {len(names) - len(worse)} of {len(names)} sequences"
                          + (f" (worse on: {', '.join(worse)})" if worse else "") +
@@ -321,7 +325,7 @@ def main():
     sequences = [tuple(s.split("|", 1)) for s in args.sequences]
     # --half real leaves the simulated suite's tables in the document as they are.
     sections = {} if args.half == "real" else {args.section: suite_tables(args, sequences)}
-    if args.half != "tune" and args.sensor == "cts350x":  # real data is held out like the test half
+    if args.half not in ("tune", "long") and args.sensor == "cts350x":  # real data is held out like the test half
         sections["real"] = real_tables(args)
     if args.figure == "1":
         sections["figure"] = figure_section(args)
