@@ -271,6 +271,8 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
       result.status = Status::PredictionOnly;
     } else {
       pose = out.pose;
+      // Whether the prior held what the data left loose: it acts once the velocity is trusted.
+      const bool prior_held = velocity_trusted && rp.prior_weight > 0.0;
       if (dt > 0.0) {
         velocity = se2_log(previous_pose.inverse() * pose, dt);
         velocity_known = true;
@@ -280,10 +282,16 @@ const Result& Odometry::Impl::process(const PolarScanView& scan) noexcept {
       }
       result.quality.min_information_eigenvalue = out.min_information_eigenvalue;
       result.quality.final_cost = out.cost;
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) result.covariance[static_cast<std::size_t>(3 * r + c)] = out.covariance(r, c);
-      }
       result.status = out.min_information_eigenvalue < rp.degenerate_eigenvalue ? Status::Degraded : Status::Ok;
+      // A direction neither the data nor the prior determined has no measured uncertainty: the
+      // residuals fit as well at a wrong pose there (the corridor from rest), so its small
+      // sandwich covariance would read as confidence in a guess. Held by the prior, the
+      // covariance carries the prior's (large) variance along it.
+      if (result.status == Status::Ok || prior_held) {
+        for (int r = 0; r < 3; ++r) {
+          for (int c = 0; c < 3; ++c) result.covariance[static_cast<std::size_t>(3 * r + c)] = out.covariance(r, c);
+        }
+      }
       // 5. Keyframe update.
       if (keyframe_due()) {
         keyframes.add(pose, {surface.data(), m});

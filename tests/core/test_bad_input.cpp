@@ -24,8 +24,10 @@ struct Fixture {
   }();
   synth::Rng rng{2};
   synth::ScanBuffer buf;
-  Odometry odo{*preset("cfear-1")};
+  Odometry odo;
   int next = 0;
+
+  explicit Fixture(const char* preset_name = "cfear-1") : odo(*preset(preset_name)) {}
 
   const Result& good() {
     synth::render(world, traj, 0.25 * next, 1'000'000'000 + 250'000'000LL * next, spec, rng, buf);
@@ -153,17 +155,17 @@ TEST_CASE("too few surface points: prediction only, velocity kept", "[bad-input]
   CHECK(p.pose.x > 0.0);  // predicted forward with the velocity
 }
 
-TEST_CASE("only a registered scan reports a covariance: the rest report none and not zero", "[bad-input]") {
+TEST_CASE("a covariance only where the data or the prior determined every direction: the rest report none and not zero", "[bad-input]") {
   const auto unmeasured = [](const Result& r) {
     return std::all_of(r.covariance.begin(), r.covariance.end(), [](double v) { return std::isnan(v); });
   };
-  Fixture f;
+  Fixture f("cfeard");
   const Result first = f.good();
   CHECK(first.status == Status::Initialising);
   CHECK(unmeasured(first));
   for (int i = 0; i < 3; ++i) f.good();
   const Result registered = f.good();
-  REQUIRE((registered.status == Status::Ok || registered.status == Status::Degraded));
+  REQUIRE(registered.status == Status::Ok);
   for (const int d : {0, 4, 8}) CHECK(registered.covariance[static_cast<std::size_t>(d)] > 0.0);
   // No returns at all: the pose is a prediction, and nothing measured it.
   std::fill(f.buf.bins.begin(), f.buf.bins.end(), 0);
@@ -175,6 +177,13 @@ TEST_CASE("only a registered scan reports a covariance: the rest report none and
   const Result rejected = f.odo.process(f.buf.view());
   REQUIRE(rejected.status == Status::InvalidInput);
   CHECK(unmeasured(rejected));
+  // A registration that left a direction loose, with no prior to hold it (the published
+  // presets have none), measured nothing along it: none either. The same scene, for cfear-1.
+  Fixture published;
+  for (int i = 0; i < 4; ++i) published.good();
+  const Result loose = published.good();
+  REQUIRE(loose.status == Status::Degraded);
+  CHECK(unmeasured(loose));
 }
 
 TEST_CASE("bad parameters are rejected at construction naming the parameter", "[bad-input]") {

@@ -167,6 +167,19 @@ TEST_CASE("down a featureless corridor the motion prior dead-reckons along the t
   // scan, pull the along-track motion toward standing still; the prior and lock hold it.
   CHECK(e_without > 2.0 * e_with);
   check_holds_track(a);
+  // Where the data left the track loose and the prior held it, the reported sigma along it is
+  // the prior's, tens of centimetres, not the few centimetres the fit alone would claim.
+  // (Before the velocity is trusted nothing holds it, and such a scan reports no sigma.)
+  std::size_t held = 0;
+  double smallest_held_sigma = 1e9;
+  for (const Result& r : a.results) {
+    if (r.status != Status::Degraded || std::isnan(r.covariance[0])) continue;
+    ++held;
+    smallest_held_sigma = std::min(smallest_held_sigma, std::sqrt(r.covariance[0]));
+  }
+  INFO(held << " degraded scans held by the prior, smallest along-track sigma " << smallest_held_sigma << " m");
+  CHECK(held > 20);
+  CHECK(smallest_held_sigma > 0.1);
 
   // With the Doppler shift, corrected: the two first scans, registered before any velocity is
   // known, carry alike Doppler bends when left uncorrected, and along the walls those fit "no
@@ -186,7 +199,8 @@ TEST_CASE("from rest down a featureless corridor the estimate says it is degrade
   // 1 s at rest, then 0 -> 10 m/s over 3 s. Nothing in these scans tells the along-track motion
   // from standing still (the velocity is never trusted, so the prior and lock never act): every
   // preset's estimate stays near the start (docs/accuracy.md, "An eleventh round"). What is
-  // guarded is that it says so: once the estimate is a metre off, no scan may be reported Ok.
+  // guarded is that it says so: once the estimate is a metre off, no scan may be reported Ok,
+  // and none may report a sigma (a small one would read as confidence in the guess).
   const synth::World corridor = featureless_corridor();
   const synth::Trajectory traj(synth::Trajectory::ramped({{1.0, 0.0, 0.0}, {19.0, 10.0, 0.0}}, 3.0));
   synth::ScanSpec spec = test_spec();
@@ -195,23 +209,30 @@ TEST_CASE("from rest down a featureless corridor the estimate says it is degrade
     const auto d = test::run_drive(config, traj, corridor, spec, 80);
     std::size_t off = 0;
     std::size_t off_and_ok = 0;
+    std::size_t off_with_sigma = 0;
     for (std::size_t i = 1; i < d.results.size(); ++i) {
       if ((d.estimate[i].t() - d.truth[i].t()).norm() < 1.0) continue;
       ++off;
       off_and_ok += d.results[i].status == Status::Ok;
+      off_with_sigma += !std::isnan(d.results[i].covariance[0]);
     }
     INFO("along-track error at the end " << d.estimate.back().x - d.truth.back().x << " m; " << off
-                                         << " scans a metre or more off, " << off_and_ok << " of them Ok");
+                                         << " scans a metre or more off, " << off_and_ok << " of them Ok, "
+                                         << off_with_sigma << " with a sigma");
     // What the test exercises while the case is unsolved; a fix makes this fail, and the test
     // should then check that the drive is tracked instead.
     CHECK(off > 40);
-    return off_and_ok;
+    return std::pair{off_and_ok, off_with_sigma};
   };
   Config config = *preset("cfeard");
   config.sensor.doppler_s = 0.0;
-  CHECK(run(config) == 0);
-  // The guard bites: with the degeneracy threshold lowered, the same scans read Ok.
+  const auto honest = run(config);
+  CHECK(honest.first == 0);
+  CHECK(honest.second == 0);
+  // The guard bites: with the degeneracy threshold lowered, the same scans read Ok, with a sigma.
   Config blind = config;
   blind.registration.degenerate_eigenvalue = 1.0;
-  CHECK(run(blind) > 10);
+  const auto fooled = run(blind);
+  CHECK(fooled.first > 10);
+  CHECK(fooled.second > 10);
 }

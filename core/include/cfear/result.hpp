@@ -65,7 +65,8 @@ struct Result {
   Pose2 pose;                 // sensor pose in the odometry frame
   Velocity2 velocity;         // body-frame velocity estimate
   // Of the scan-to-keyframe registration (x, y, yaw in the odometry frame), row-major; set
-  // for Ok and Degraded, kUnmeasuredCovariance otherwise.
+  // for Ok, and for Degraded when the motion prior held the loose direction;
+  // kUnmeasuredCovariance otherwise.
   Matrix3 covariance = kUnmeasuredCovariance;
   Quality quality;
   std::uint32_t point_count = 0;
