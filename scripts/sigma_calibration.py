@@ -3,7 +3,7 @@
 each with scans.csv and poses_tum.txt) and the sequences' ground truth, and compares each
 registered scan's error with the sigma it reported (StdX, StdY, StdYaw on the CAN bus).
 
-  scripts/sigma_calibration.py RESULTS SEQUENCES [test|tune]
+  scripts/sigma_calibration.py RESULTS SEQUENCES [test|tune|long]
 
 The error is the scan's pose relative to the latest keyframe, estimate against truth, in the
 odometry frame's axes; z = error / sigma. For honest sigmas z is standard normal: median |z|
@@ -58,7 +58,7 @@ def main():
         out = os.path.join(results, name)
         if name.startswith("real-") or not os.path.exists(os.path.join(out, "scans.csv")):
             continue
-        if half and half_of(name) != ("test" if half == "test" else "tuning"):
+        if half and half_of(name) != {"test": "test", "long": "long"}.get(half, "tuning"):
             continue
         table = csv.DictReader(open(os.path.join(out, "scans.csv")))
         if "std_x_m" not in (table.fieldnames or []):
