@@ -57,6 +57,22 @@ def failed_row(preset, got, wanted, columns):
     return f"| {preset} | failed on {wanted - got} of {wanted} |" + " |" * (columns - 2)
 
 
+def series_table(args, presets, names, intro, header, row):
+    """One real-data series (replays `names` per preset) as a table under `intro`, or nothing if
+    none was run. row(preset, results) gives a preset's line from all of its replays, or None if
+    they cannot be read as one; a preset without every replay gets a failed row."""
+    runs = {p: runs_ok(args, p, names) for p in presets}
+    if not any(ran for _, ran in runs.values()):
+        return []
+    columns = header.count("|") - 1
+    lines = [intro, header, "|" + "---|" * columns]
+    for p in presets:
+        rs = runs[p][0]
+        line = row(p, rs) if len(rs) == len(names) else None
+        lines.append(line if line is not None else failed_row(p, len(rs), len(names), columns))
+    return lines
+
+
 def num(v, d=2):
     return "—" if v is None or v != v else f"{v:.{d}f}"
 
@@ -196,40 +212,34 @@ def real_tables(args):
                      f"{'ok' if ok else 'failed: ' + r.get('error', '')} |")
     # Item 4: pairs 2..10 registered first (a replay started at the pair's first scan) against
     # the same pairs registered later (the whole drive's pairs after its first).
-    starts = {p: runs_ok(args, p, [f"real-oxford-from-{s}" for s in OXFORD_STARTS]) for p in presets}
-    if any(ran for _, ran in starts.values()):
-        lines.append(f"\nThe first registration on real data: pairs 2–10 of the sample, each registered as the first "
-                     "registration of a replay started at its first scan (no velocity, one keyframe), against the "
-                     "same nine pairs registered later in the whole drive (the table above's later pairs):\n")
-        lines.append("| preset | as first registrations, cm mean / worst | registered later, cm mean | first / later |")
-        lines.append("|---|---|---|---|")
-        for p in presets:
-            rs = starts[p][0]
-            later = ox[p]["later"] if ox[p] and ox[p].get("ok") else None
-            if len(rs) != len(OXFORD_STARTS) or later is None:
-                lines.append(failed_row(p, len(rs), len(OXFORD_STARTS), 4))
-                continue
-            first = statistics.fmean(r["first"] for r in rs)
-            lines.append(f"| {p} | {num(100 * first, 2)} / {num(100 * max(r['first'] for r in rs), 2)} | "
-                         f"{num(100 * later, 2)} | {first / later:.2f} |")
-    rerendered = {p: runs_ok(args, p, [f"real-rerendered-{s}" for s in RERENDERED_SOURCES]) for p in presets}
-    if any(ran for _, ran in rerendered.values()):
-        lines.append("\nThe same real scene with an exact truth: scan 0, 5 or 10 of the sample re-rendered along the "
-                     "reference (`cfear rerender`: each azimuth from the sensor's pose at its own time, so the "
-                     "drive has the sweep's motion distortion, and with the Doppler range shift of its own speed, "
-                     "the source's own taken out), three drives of 19.4 m. Nothing else changes between these "
-                     "scans but the viewpoint: no speckle that decorrelates, nothing moving, and the reference is "
-                     "the truth. Means over the three drives:\n")
-        lines.append("| preset | per-pair translation cm | per-pair yaw deg | distance error % | worst drive's per-pair cm |")
-        lines.append("|---|---|---|---|---|")
-        for p in presets:
-            rs = rerendered[p][0]
-            if len(rs) != len(RERENDERED_SOURCES):
-                lines.append(failed_row(p, len(rs), len(RERENDERED_SOURCES), 5))
-                continue
-            mean = lambda key: sum(r[key] for r in rs) / len(rs)
-            lines.append(f"| {p} | {num(100 * mean('rpe'), 2)} | {num(mean('rpe_deg'), 3)} | {num(mean('path_err'), 2)} | "
-                         f"{num(100 * max(r['rpe'] for r in rs), 2)} |")
+    def first_row(p, rs):
+        later = ox[p]["later"] if ox[p] and ox[p].get("ok") else None
+        if later is None:
+            return None
+        first = statistics.fmean(r["first"] for r in rs)
+        return (f"| {p} | {num(100 * first, 2)} / {num(100 * max(r['first'] for r in rs), 2)} | "
+                f"{num(100 * later, 2)} | {first / later:.2f} |")
+    lines += series_table(
+        args, presets, [f"real-oxford-from-{s}" for s in OXFORD_STARTS],
+        "\nThe first registration on real data: pairs 2–10 of the sample, each registered as the first "
+        "registration of a replay started at its first scan (no velocity, one keyframe), against the "
+        "same nine pairs registered later in the whole drive (the table above's later pairs):\n",
+        "| preset | as first registrations, cm mean / worst | registered later, cm mean | first / later |", first_row)
+
+    def rerendered_row(p, rs):
+        mean = lambda key: sum(r[key] for r in rs) / len(rs)
+        return (f"| {p} | {num(100 * mean('rpe'), 2)} | {num(mean('rpe_deg'), 3)} | {num(mean('path_err'), 2)} | "
+                f"{num(100 * max(r['rpe'] for r in rs), 2)} |")
+    lines += series_table(
+        args, presets, [f"real-rerendered-{s}" for s in RERENDERED_SOURCES],
+        "\nThe same real scene with an exact truth: scan 0, 5 or 10 of the sample re-rendered along the "
+        "reference (`cfear rerender`: each azimuth from the sensor's pose at its own time, so the "
+        "drive has the sweep's motion distortion, and with the Doppler range shift of its own speed, "
+        "the source's own taken out), three drives of 19.4 m. Nothing else changes between these "
+        "scans but the viewpoint: no speckle that decorrelates, nothing moving, and the reference is "
+        "the truth. Means over the three drives:\n",
+        "| preset | per-pair translation cm | per-pair yaw deg | distance error % | worst drive's per-pair cm |",
+        rerendered_row)
     lines.append("\nMulRan CIR204 scan (real, one scan) against a copy of itself turned by 6 azimuths (5.4°), "
                  "standing still, `motion.compensate=false` (the turn is not a motion during the sweep):\n")
     lines.append("| preset | yaw error deg | translation error mm |")

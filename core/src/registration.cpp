@@ -123,18 +123,19 @@ double Registration::evaluate(const SE2& pose, const RegistrationParams& params,
                               Eigen::Vector3d& g, Sandwich* sandwich) const noexcept {
   // One loop per loss, so the loss is chosen once per evaluation, not once per residual; the
   // sandwich's sums only in the evaluation at the solution.
+  const auto run = [&]<typename Kernel>(const Kernel& kernel) {
+    return sandwich != nullptr ? accumulate<Kernel, true>(pose, kernel, h, g, sandwich)
+                               : accumulate<Kernel, false>(pose, kernel, h, g, nullptr);
+  };
   switch (params.loss) {
     case Loss::Huber:
-      return sandwich ? accumulate<HuberLoss, true>(pose, HuberLoss(params.loss_scale), h, g, sandwich)
-                      : accumulate<HuberLoss, false>(pose, HuberLoss(params.loss_scale), h, g, nullptr);
+      return run(HuberLoss(params.loss_scale));
     case Loss::Cauchy:
-      return sandwich ? accumulate<CauchyLoss, true>(pose, CauchyLoss(params.loss_scale), h, g, sandwich)
-                      : accumulate<CauchyLoss, false>(pose, CauchyLoss(params.loss_scale), h, g, nullptr);
+      return run(CauchyLoss(params.loss_scale));
     case Loss::None:
       break;
   }
-  return sandwich ? accumulate<QuadraticLoss, true>(pose, QuadraticLoss(params.loss_scale), h, g, sandwich)
-                  : accumulate<QuadraticLoss, false>(pose, QuadraticLoss(params.loss_scale), h, g, nullptr);
+  return run(QuadraticLoss(params.loss_scale));
 }
 
 template <typename Visit>
