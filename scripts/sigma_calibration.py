@@ -53,12 +53,14 @@ def at(truth, t):  # the truth interpolated at time t
 def main():
     results, sequences = sys.argv[1], sys.argv[2]
     half = sys.argv[3] if len(sys.argv) > 3 else ""
+    if half not in ("", "test", "tune", "long"):
+        sys.exit(f"sigma_calibration: the set must be test, tune or long, not {half!r}")
     z = {"x": [], "y": [], "yaw": []}
     for name in sorted(os.listdir(results)):
         out = os.path.join(results, name)
         if name.startswith("real-") or not os.path.exists(os.path.join(out, "scans.csv")):
             continue
-        if half and half_of(name) != {"test": "test", "long": "long"}.get(half, "tuning"):
+        if half and half_of(name) != {"test": "test", "tune": "tuning", "long": "long"}[half]:
             continue
         table = csv.DictReader(open(os.path.join(out, "scans.csv")))
         if "std_x_m" not in (table.fieldnames or []):
